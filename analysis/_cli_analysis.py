@@ -65,7 +65,7 @@ def run_periodogram(args):
     import numpy as np
 
     import samplers
-    from samplers._validate import check_int
+    from samplers import check_int
 
     from ._io import atomic_open
     from .plots import periodogram_figure
@@ -98,7 +98,7 @@ def run_discrepancy(args):
     import numpy as np
 
     import samplers
-    from samplers._validate import check_int
+    from samplers import check_int
 
     from .discrepancy import discrepancies
 

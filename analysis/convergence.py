@@ -85,7 +85,7 @@ def convergence(integrand, sampler_specs, counts=DEFAULT_COUNTS, trials=64, *, r
     .. [2] P. Christensen, A. Kensler, C. Kilpatrick, "Progressive multi-jittered
        sample sequences", Computer Graphics Forum 37(4), 2018.
     """
-    from samplers._validate import check_int
+    from samplers import check_int
 
     from .integrands import get_integrand
 
@@ -154,7 +154,7 @@ def scene_convergence(scene, sampler_specs, counts=DEFAULT_SCENE_COUNTS, trials=
         ``"reference_bound"`` in place of the integrand.
     """
     import raytrace
-    from samplers._validate import check_int
+    from samplers import check_int
 
     scene = raytrace.load_scene(scene)
     trials = check_int(trials, "trials", minimum=2)

@@ -11,7 +11,7 @@ _CHUNK_ELEMENTS = 1 << 22
 
 
 def _check_k_max(k_max) -> int:
-    from samplers._validate import check_int
+    from samplers import check_int
     return check_int(k_max, "k_max", minimum=1)
 
 
@@ -126,7 +126,7 @@ def mean_periodogram(sampler, n, trials, k_max, *, rng=None, dims=(0, 1), dim=No
     (np.float64(64.0), 1.0)
     """
     import samplers
-    from samplers._validate import as_generator, check_int
+    from samplers import as_generator, check_int
 
     fn = sampler if callable(sampler) else samplers.get(sampler)
     trials, k_max = check_int(trials, "trials"), _check_k_max(k_max)
@@ -301,7 +301,7 @@ def effective_nyquist(P, n, *, units="psa"):
     >>> float(effective_nyquist(periodogram(grid, 2 * m), m * m))
     1.0
     """
-    from samplers._validate import check_int
+    from samplers import check_int
 
     n = check_int(n, "n")
     radii, mean = cumulative_power(P)
@@ -358,7 +358,7 @@ def oscillation(P, n, *, units="psa"):
     >>> oscillation(np.ones((101, 101)), 16)["oscillation"]
     0.0
     """
-    from samplers._validate import check_int
+    from samplers import check_int
 
     n = check_int(n, "n")
     values, ring, counts = _ring_stats(P)

@@ -59,7 +59,7 @@ def _list(data, key, kind=str):
 def load_sweep(path) -> Sweep:
     """Read and validate a sweep file (see docs/sweeps.md); ValueError names the key."""
     import samplers
-    from samplers._validate import check_int
+    from samplers import check_int
 
     from .integrands import get_integrand
     from raytrace import load_scene

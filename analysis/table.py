@@ -30,7 +30,7 @@ def case_seed(seed, sampler, spp, strategy, trial):
 
 def check_case(scene, sampler, spp, strategy):
     """Raise ValueError (naming sampler, spp and strategy) if the case cannot run."""
-    from raytrace.render import camera_samples
+    from raytrace import camera_samples
 
     try:
         camera_samples(scene, sampler, spp, strategy, np.random.default_rng(0), 1)
@@ -88,7 +88,7 @@ def _trial(job):
 
 
 def _sample_correlation(scene, sampler, spp, strategy, seed, pixels=256):
-    from raytrace.render import camera_samples
+    from raytrace import camera_samples
 
     from .metrics import pixel_lens_correlation
 
@@ -148,7 +148,7 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
     import raytrace
     import samplers as samplers_pkg
     import scipy
-    from samplers._validate import check_int
+    from samplers import check_int
 
     from . import __version__
     from .progress import Progress

@@ -46,7 +46,7 @@ def variance_map(scene, sampler, spp, trials, *, strategy="shuffled", rng=None):
     mean, variance : ndarray, shape (rows, columns)
     """
     import raytrace
-    from samplers._validate import check_int
+    from samplers import check_int
 
     trials = check_int(trials, "trials", minimum=2)
     root = rng if isinstance(rng, np.random.SeedSequence) else np.random.SeedSequence(rng)

@@ -1,23 +1,30 @@
 """The renderer's compiled path: which engine, and what the kernels are fed.
 
-For uniform, jittered, pmj02 and Owen-scrambled Sobol samplers the camera samples are
-rebuilt in compiled code from the very numbers the numpy samplers would draw (same
-calls on the same generator, in the same order), so both engines see identical
-samples; any other sampler's samples are drawn by numpy (`render.camera_samples`) and
-traced by the kernel.
+A sampler registered with a `samplers.CompiledForm` is asked for its draws (the very
+numbers its numpy function would take from the generator, in the same order, group
+by group as `samplers.stratified_groups` pads them) and the kernels rebuild its
+samples from them: per sample for the 'strata' and 'digits' layouts (uniform,
+jittered, Owen-scrambled Sobol), through the form's own compiled ``build`` for any
+other (pmj02, or a sampler registered by a user). Both engines thus see identical
+samples. A sampler without a form (or a bare callable) is drawn by numpy
+(`samples.camera_samples`) and only traced by the kernel. Nothing here knows a
+sampler by name.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from samplers import balanced_factors, get
-from samplers._groups import random_orders
+from samplers import info, random_orders
+
+from .samples import camera_samples, group_samplers, sample_groups
 
 ENGINES = ("auto", "numpy", "numba")
 # Below this many rays 'auto' stays on numpy: importing numba and loading its cached
 # kernel (~0.3 s) would cost more than it saves.
 NUMBA_MIN_RAYS = 1 << 20
+# columns of the kernels' five sample rows used by each group: pixel, lens, time
+_COLUMNS = {"pixel": (0, 1), "lens": (2, 3), "time": (4,)}
 
 
 def choose_engine(engine, world, rays):
@@ -36,103 +43,63 @@ def choose_engine(engine, world, rays):
     return engine
 
 
-def drawn_kind(sampler, strategy, scene=None):
-    """'uniform', 'jittered', 'owen' or 'pmj02' when the compiled path builds the samples
-    itself from the sampler's own draws; else None."""
-    from samplers import jittered, pmj02, sobol_owen, uniform
+def group_names(groups):
+    """Names of the scene's sample groups: ('pixel', 'lens', 'time') as used."""
+    has_lens = len(groups) > 1 and groups[1] == 2
+    return ("pixel", "lens" if has_lens else "time", "time")[:len(groups)]
 
+
+def compiled_forms(sampler, strategy, groups):
+    """The `CompiledForm` of each group (one for 'joint'), or None when a group's
+    sampler has none and numpy must draw the samples."""
     if callable(sampler):
         return None
-    kind = {uniform: "uniform", jittered: "jittered", sobol_owen: "owen",
-            pmj02: "pmj02"}.get(get(sampler))
-    if strategy == "joint" and kind != "owen":
-        return None
-    if kind == "pmj02" and scene is not None and _layout(scene)[3]:
-        return None                     # its 1D time group is jittered: numpy draws that
-    return kind
+    if strategy == "joint":
+        dims = info(sampler).dims
+        if dims is not None and sum(groups) not in dims:
+            return None                 # numpy's sampler call gives the error
+        names = [sampler]
+    else:
+        names = group_samplers(sampler, groups)
+    forms = tuple(info(name).compiled for name in names)
+    return None if any(form is None for form in forms) else forms
 
 
-def _layout(scene):
-    from .render import sample_groups
-
-    groups = sample_groups(scene)
-    has_lens, has_time = len(groups) > 1 and groups[1] == 2, groups[-1] == 1
-    names = ("pixel", "lens" if has_lens else "time", "time")
-    return groups, names, has_lens, has_time
-
-
-def draw_groups(scene, spp, strategy, gen, count, kind="jittered"):
-    """The uniforms and permutations `samplers.stratified_groups` draws for ``kind``
-    'uniform' or 'jittered' groups, in its order: (pixel, lens, time, lens order, time
-    order), None for a group the scene does not use or an order it does not draw
-    (identity pairing; uniform groups, which are never permuted)."""
-    groups, names, _, _ = _layout(scene)
-    draws = {}
-    for index, (name, dim) in enumerate(zip(names, groups)):
-        draws[name] = gen.random((count, spp, dim))
-        if strategy == "shuffled" and index > 0 and kind == "jittered":
-            draws[name + "_order"] = random_orders(gen, count, spp)
-    return (draws["pixel"], draws.get("lens"), draws.get("time"), draws.get("lens_order"),
-            draws.get("time_order"))
-
-
-def draw_pmj02(scene, spp, strategy, gen, count):
-    """The pixel and lens patterns samplers.pmj02 makes through stratified_groups,
-    rebuilt by a compiled loop from the same draws in the same order, with the lens
-    order: (pixel (P, spp, 2), lens or None, lens order or None). No time group."""
-    from samplers._pmj import _sibling_xors, pmj02_draws
-
-    from ._kernel_samples import pmj02_points
-
-    groups, names, _, _ = _layout(scene)
-    patterns, order = {}, None
-    for index, (name, _dim) in enumerate(zip(names, groups)):
-        patterns[name] = pmj02_points(pmj02_draws(gen, count, spp), _sibling_xors())
-        if strategy == "shuffled" and index > 0:
+def draw_groups(groups, forms, spp, strategy, gen, count):
+    """Each group's draws and its padding order (None: not permuted), in the order in
+    which `samplers.stratified_groups` calls the generator."""
+    drawn = []
+    for index, (dim, form) in enumerate(zip(groups, forms)):
+        draws = form.draw(gen, count, spp, dim)
+        order = None
+        if strategy == "shuffled" and index > 0 and form.permuted:
             order = random_orders(gen, count, spp)
-    return patterns["pixel"], patterns.get("lens"), order
+        drawn.append((draws, order))
+    return drawn
 
 
-# columns of the Owen kernel's (spp, 5) digits and (P, 5) seeds
-_COLUMNS = {"pixel": (0, 1), "lens": (2, 3), "time": (4,)}
-
-
-def draw_owen(scene, spp, strategy, gen, count):
-    """What `samplers.sobol_owen` (through stratified_groups, or once for 'joint')
-    draws and uses: (digits (spp, 5) uint64, seeds (P, 5) uint64, lens order, time
-    order, has_lens, has_time)."""
-    from samplers._owen import scramble_seeds, sobol_base
-
-    groups, names, has_lens, has_time = _layout(scene)
+def _owen_columns(groups, parts, spp, count):
+    """Digits (spp, 5) and seeds (count, 5) for the kernel's five columns, from the
+    (digits, seeds) of each group (or of one joint draw over all groups)."""
     digits = np.zeros((spp, 5), dtype=np.uint64)
     seeds = np.zeros((count, 5), dtype=np.uint64)
-    orders = {}
-    if strategy == "joint":
-        total = sum(groups)
-        base = sobol_base(spp, total)[0]
-        drawn = scramble_seeds(gen, count, total)
-        offset = 0
-        for name, dim in zip(names, groups):
-            for c in range(dim):
-                digits[:, _COLUMNS[name][c]] = base[:, offset + c]
-                seeds[:, _COLUMNS[name][c]] = drawn[:, offset + c]
+    names = group_names(groups)
+    if len(parts) == 1 and len(groups) > 1:           # joint: one draw over every dimension
+        part_digits, part_seeds = parts[0]
+        parts, offset = [], 0
+        for dim in groups:
+            parts.append((part_digits[:, offset:offset + dim], part_seeds[:, offset:offset + dim]))
             offset += dim
-    else:
-        for index, (name, dim) in enumerate(zip(names, groups)):
-            base = sobol_base(spp, dim)[0]
-            drawn = scramble_seeds(gen, count, dim)
-            for c in range(dim):
-                digits[:, _COLUMNS[name][c]] = base[:, c]
-                seeds[:, _COLUMNS[name][c]] = drawn[:, c]
-            if strategy == "shuffled" and index > 0:
-                orders[name] = random_orders(gen, count, spp)
-    return digits, seeds, orders.get("lens"), orders.get("time"), has_lens, has_time
+    for name, (part_digits, part_seeds) in zip(names, parts):
+        for c, column in enumerate(_COLUMNS[name]):
+            digits[:, column] = part_digits[:, c]
+            seeds[:, column] = part_seeds[:, c]
+    return digits, seeds
 
 
 def kernel_tracer(scene, camera, world, sampler, spp, strategy):
     """A function (pixels, generator) -> pixel means through the compiled kernels."""
     from . import _kernels
-    from .render import camera_samples, sample_groups
 
     cam = _kernels.camera_parameters(camera)
     if world.kind == "checkerboard":
@@ -142,35 +109,60 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy):
     groups = sample_groups(scene)
     time_index = sum(groups) - 1 if groups[-1] == 1 else -1
     t_open, t_close = scene.camera.shutter
-    drawn = drawn_kind(sampler, strategy, scene)
-    if drawn == "pmj02":
-        strata = np.ones((3, 2), dtype=np.int64)               # unused: the points are built
-
+    scene_args = (camera.columns, cam, kind, params, rects, world.background, t_open, t_close)
+    forms = compiled_forms(sampler, strategy, groups)
+    if forms is None:
         def trace(pixels, gen):
-            pixel, lens, order = draw_pmj02(scene, spp, strategy, gen, len(pixels))
-            return _kernels.pixel_means_drawn((pixel, lens, None, order, None), False, strata,
-                                              pixels, camera.columns, cam, kind, params, rects,
-                                              world.background, t_open, t_close)
+            samples = camera_samples(scene, sampler, spp, strategy, gen, len(pixels))
+            return _kernels.pixel_means(samples, pixels, *scene_args, time_index)
         return trace
-    if drawn == "owen":
+    names = group_names(groups)
+    has_lens, has_time = "lens" in names, names[-1] == "time"
+    if all(form.layout == "digits" for form in forms):
         def trace(pixels, gen):
-            draws = draw_owen(scene, spp, strategy, gen, len(pixels))
-            return _kernels.pixel_means_owen(draws, pixels, camera.columns, cam, kind, params,
-                                             rects, world.background, t_open, t_close)
+            if strategy == "joint":
+                drawn = [(forms[0].draw(gen, len(pixels), spp, sum(groups)), None)]
+            else:
+                drawn = draw_groups(groups, forms, spp, strategy, gen, len(pixels))
+            digits, seeds = _owen_columns(groups, [d for d, _ in drawn], spp, len(pixels))
+            orders = dict(zip(names, (order for _, order in drawn)))
+            return _kernels.pixel_means_owen((digits, seeds, orders.get("lens"), orders.get("time"),
+                                              has_lens, has_time), pixels, *scene_args)
         return trace
-    if drawn is not None:
-        strata = np.array([balanced_factors(spp, 2), balanced_factors(spp, 2),
-                           (spp, 1)], dtype=np.int64)
-
+    if strategy == "joint":
         def trace(pixels, gen):
-            draws = draw_groups(scene, spp, strategy, gen, len(pixels), drawn)
-            return _kernels.pixel_means_drawn(draws, drawn == "jittered", strata, pixels,
-                                              camera.columns, cam, kind, params, rects,
-                                              world.background, t_open, t_close)
+            samples = forms[0].points(gen, len(pixels), spp, sum(groups))
+            return _kernels.pixel_means(samples, pixels, *scene_args, time_index)
         return trace
+    # 'strata' groups are rebuilt per sample from their uniforms; any other group is
+    # built by its form and traced as plain coordinates (a grid of one cell)
+    grids = [form.grid(spp, dim) if form.layout == "strata" and form.grid is not None else None
+             for form, dim in zip(forms, groups)]
 
     def trace(pixels, gen):
-        samples = camera_samples(scene, sampler, spp, strategy, gen, len(pixels))
-        return _kernels.pixel_means(samples, pixels, camera.columns, cam, kind, params, rects,
-                                    world.background, t_open, t_close, time_index)
+        drawn = draw_groups(groups, forms, spp, strategy, gen, len(pixels))
+        uniforms, orders = {}, {}
+        for name, dim, form, (draws, order) in zip(names, groups, forms, drawn):
+            uniforms[name] = draws if form.layout == "strata" else form.build(draws, spp, dim)
+            orders[name] = order
+        return _kernels.pixel_means_strata(
+            (uniforms["pixel"], uniforms.get("lens"), uniforms.get("time")),
+            (orders.get("lens"), orders.get("time")), tables, pixels, *scene_args)
+    tables = strata_tables(dict(zip(names, grids)), spp)
     return trace
+
+
+def strata_tables(grids, spp):
+    """(stratified, cells (5, spp), counts (5,), scales (5,)) of the kernel's five
+    columns from each group's grid (cells in C order, as `samplers.jittered` places
+    point i). A group without a grid is one cell: (u + 0) * 1 is u exactly."""
+    cells, counts = np.zeros((5, spp)), np.ones(5)
+    for name, grid in grids.items():
+        if grid is None:
+            continue
+        for column, cell, size in zip(_COLUMNS[name], np.unravel_index(np.arange(spp), grid), grid):
+            cells[column], counts[column] = cell, size
+    # an integer division per sample would cost more than the whole ray: tabled once,
+    # with exact reciprocals where the count is a power of two
+    scales = np.array([1.0 / c if (int(c) & (int(c) - 1)) == 0 else 0.0 for c in counts])
+    return any(grid is not None for grid in grids.values()), cells, counts, scales

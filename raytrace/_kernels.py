@@ -17,15 +17,10 @@ import math
 
 import numpy as np
 
-from ._jit import numba, jit as _jit
-from ._kernel_samples import _owen, _stratum
+from samplers.kernels import jit as _jit
+from samplers.kernels import available, owen_coordinate as _owen, stratum_coordinate as _stratum
 
 APERTURES = {"pinhole": 0, "square": 1, "concentric": 2, "polar": 3}
-
-
-def available() -> bool:
-    """Whether numba is installed, so `render(..., engine='numba')` can run."""
-    return numba is not None
 
 
 def camera_parameters(camera):
@@ -308,17 +303,12 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
         _reduce_block(scratch, first, block, spp, out)
 
 
-def _exact_reciprocal(count):
-    """1 / count if that is exact (count a power of two), else 0 (then _stratum divides)."""
-    return 1.0 / count if count > 0 and (count & (count - 1)) == 0 else 0.0
-
-
 def _run(source, count, spp, pixels, columns, cam, kind, world, rects, background, t_open,
          t_close, lens, has_time, samples=None, time_index=-1, uniforms=(None, None, None),
          orders=(None, None), jittered=False, cells=None, counts=None, scales=None,
          digits=None, seeds=None):
     """Call `_pixel_means` with placeholders for the inputs ``source`` does not use."""
-    if numba is None:
+    if not available():
         raise ImportError("engine='numba' needs numba (pip install numba)")
     no3, no2i = np.zeros((1, 1, 1)), np.zeros((1, 1), dtype=np.int64)
     no2, no1 = np.zeros((1, 1)), np.zeros(1)
@@ -344,28 +334,23 @@ def pixel_means(samples, pixels, columns, cam, kind, world, rects, background,
                 time_index=time_index)
 
 
-def pixel_means_drawn(draws, jittered, strata, pixels, columns, cam, kind, world, rects,
-                      background, t_open, t_close):
-    """Pixel means of uniform or jittered groups rebuilt from the draws of
-    `_compiled.draw_groups` (pixel, lens, time uniforms and the orders)."""
-    pixel_u, lens_u, time_u, lens_order, time_order = draws
+def pixel_means_strata(uniforms, orders, tables, pixels, columns, cam, kind, world, rects,
+                       background, t_open, t_close):
+    """Pixel means of groups rebuilt per sample from their uniforms (pixel, lens, time;
+    None where unused), the lens and time padding orders (None: index order) and the
+    cell tables of `_compiled.strata_tables`."""
+    pixel_u, lens_u, time_u = uniforms
+    jittered, cells, counts, scales = tables
     count, spp = pixel_u.shape[:2]
-    (pa, pb), (la, lb) = strata[0], strata[1]
-    # cells in C order (samplers._stratified._product_grid): point i of an a x b grid
-    # sits in cell (i // b, i % b), the 1D time grid has spp cells; tabled once, since
-    # an integer division per sample would cost more than the whole ray
-    i = np.arange(spp)
-    cells = np.stack([i // pb, i % pb, i // lb, i % lb, i]).astype(np.float64)
-    counts = np.array([pa, pb, la, lb, spp], dtype=np.float64)
-    scales = np.array([_exact_reciprocal(int(c)) for c in counts.astype(int)])
     return _run(SOURCE_STRATA, count, spp, pixels, columns, cam, kind, world, rects, background,
                 t_open, t_close, lens=lens_u is not None, has_time=time_u is not None,
-                uniforms=(pixel_u, lens_u, time_u), orders=(lens_order, time_order),
-                jittered=jittered, cells=cells, counts=counts, scales=scales)
+                uniforms=uniforms, orders=orders, jittered=jittered, cells=cells, counts=counts,
+                scales=scales)
 
 
 def pixel_means_owen(draws, pixels, columns, cam, kind, world, rects, background, t_open, t_close):
-    """Pixel means of Owen-scrambled Sobol samples from the draws of `_compiled.draw_owen`."""
+    """Pixel means of Owen-scrambled Sobol samples from their digits (spp, 5) and seeds
+    (P, 5) in the five columns, with the lens and time orders."""
     digits, seeds, lens_order, time_order, lens, has_time = draws
     return _run(SOURCE_OWEN, seeds.shape[0], digits.shape[0], pixels, columns, cam, kind, world,
                 rects, background, t_open, t_close, lens=lens, has_time=has_time,

@@ -21,10 +21,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from samplers._validate import as_generator, check_int
+from samplers import as_generator, check_int
 
 from .camera import ThinLensCamera
-from .render import sample_groups, trace_pixels
+from .render import trace_pixels
+from .samples import sample_groups
 from .worlds import shade, world_in_camera
 
 

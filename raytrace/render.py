@@ -7,47 +7,15 @@ import os
 
 import numpy as np
 
-from samplers import get, info, stratified_groups
-from samplers._validate import as_generator, check_int
+from samplers import as_generator, check_int, get
 
 from ._compiled import choose_engine, kernel_tracer
 from .camera import ThinLensCamera
+from .samples import camera_samples, sample_groups
 from .worlds import shade, world_in_camera
 
 STRATEGIES = ("shuffled", "joint", "identity")
 CHUNK_RAYS = 1 << 16          # ~64k rays a chunk: measured ~7x faster than one huge array
-
-
-def sample_groups(scene) -> tuple[int, ...]:
-    """Dimensions the scene uses, in order: pixel (2), lens (2) if R > 0, time (1) if
-    the shutter is open for a while and something moves."""
-    groups = [2]
-    if scene.camera.aperture_radius_mm > 0:
-        groups.append(2)
-    shutter = scene.camera.shutter
-    if shutter[1] > shutter[0] and scene.world.moving:
-        groups.append(1)
-    return tuple(groups)
-
-
-def camera_samples(scene, sampler, spp, strategy, gen, pixels):
-    """(pixels, spp, sum(groups)) samples in [0, 1): pixel, then lens, then time."""
-    groups = sample_groups(scene)
-    if strategy == "joint":
-        fn = sampler if callable(sampler) else get(sampler)
-        return fn(spp, sum(groups), rng=gen, batch=pixels)
-    pairing = "identity" if strategy == "identity" else "shuffled"
-    return stratified_groups(spp, groups, sampler=group_samplers(sampler, groups), rng=gen,
-                             pairing=pairing, batch=pixels)
-
-
-def group_samplers(sampler, groups):
-    """One sampler per group; a 2D-only sampler (nqueens, multijitter, cmj) draws the
-    1D time group as 1D jittered, which is also its own 1D projection."""
-    if callable(sampler):
-        return [sampler] * len(groups)
-    dims = info(sampler).dims
-    return [sampler if dims is None or g in dims else "jittered" for g in groups]
 
 
 def trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, gen):
@@ -117,8 +85,9 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         with compiled kernels that repeat its arithmetic (same image to 1e-12, tested;
         4.6-6.5x the rays per second, `benchmarks/render.py`); 'auto' picks numba for
         analytic worlds from 2**20 rays on. Both see the same camera samples: the
-        kernels rebuild uniform, jittered, pmj02 and Owen-scrambled Sobol samples from
-        the samplers' own draws, and trace any other sampler's numpy samples.
+        kernels rebuild the samples of every sampler registered with a
+        `samplers.CompiledForm` from its own draws, and trace any other sampler's numpy
+        samples.
 
     Returns
     -------

@@ -2,26 +2,32 @@
 
 Every sampler is ``f(n, dim=2, *, rng=None, batch=None) -> ndarray`` of shape
 ``(n, dim)`` or ``(batch, n, dim)``, float64 in [0, 1); `get` and `names` use the
-command-line names.
+command-line names. A registered sampler may carry a `CompiledForm` (its draws and
+the compiled routine that builds points from them; `samplers.kernels` holds the
+built-in ones), which compiled consumers use instead of its name. `check_int`,
+`check_batch` and `as_generator` are the validation every sampler applies, public for
+the other packages' boundaries.
 """
 
 from ._cmj import cmj
 from ._disk import DISK_MAPS, concentric_map, disk_map, naive_map, polar_map
 from ._factor import balanced_factors
-from ._groups import PAIRINGS, stratified_groups
+from ._groups import PAIRINGS, random_orders, stratified_groups
 from ._integers import fair_integers, modulo_counts
 from ._nqueens import nqueens, nqueens_base
 from ._owen import nested_uniform_scramble, sobol_owen
 from ._pmj import pmj02
 from ._qmc import halton, poisson, sobol
 from ._registry import SamplerInfo, get, info, names, register, unregister
+from ._source import CompiledForm
 from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
+from ._validate import ONE_MINUS, as_generator, check_batch, check_int
 
 __all__ = [
-    "DISK_MAPS", "PAIRINGS", "SamplerInfo", "balanced_factors", "cmj", "concentric_map",
-    "disk_map", "fair_integers", "get", "grid4d", "halton", "info", "jittered",
-    "modulo_counts", "multijitter", "naive_map", "names", "nqueens", "nqueens_base",
-    "nested_uniform_scramble", "nrooks", "pmj02", "poisson", "polar_map", "register", "sobol",
-    "sobol_owen", "stratified_groups",
-    "uniform", "unregister",
+    "CompiledForm", "DISK_MAPS", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
+    "balanced_factors", "check_batch", "check_int", "cmj", "concentric_map", "disk_map",
+    "fair_integers", "get", "grid4d", "halton", "info", "jittered", "modulo_counts",
+    "multijitter", "naive_map", "names", "nqueens", "nqueens_base",
+    "nested_uniform_scramble", "nrooks", "pmj02", "poisson", "polar_map", "random_orders",
+    "register", "sobol", "sobol_owen", "stratified_groups", "uniform", "unregister",
 ]

@@ -11,10 +11,14 @@ PAIRINGS = ("shuffled", "identity")
 
 
 def _resolve(sampler):
+    """(function, whether padding permutes its group): a permutation of independent
+    uniform points is independent uniform points, so `uniform` (and any sampler whose
+    `CompiledForm` says ``permuted=False``) skips it and its draws."""
     if callable(sampler):
-        return sampler
-    from ._registry import get
-    return get(sampler)
+        return sampler, sampler is not uniform
+    from ._registry import info
+    entry = info(sampler)
+    return entry.function, entry.compiled is None or entry.compiled.permuted
 
 
 def random_orders(gen, count, n):
@@ -85,11 +89,9 @@ def stratified_groups(n, groups, *, sampler="jittered", rng=None, pairing="shuff
     count = batch or 1
     points = np.empty((count, n, sum(groups)))
     offset = 0
-    for index, (dim, fn) in enumerate(zip(groups, per_group)):
+    for index, (dim, (fn, permuted)) in enumerate(zip(groups, per_group)):
         part = fn(n, dim, rng=gen, batch=count)
-        # A permutation of independent uniform points is independent uniform points:
-        # uniform groups skip it (the compiled renderer relies on the same rule).
-        if pairing == "shuffled" and index > 0 and fn is not uniform:
+        if pairing == "shuffled" and index > 0 and permuted:
             # Shuffle a contiguous copy in place: permuting a broadcast view returns a
             # Fortran-ordered array that makes everything after it several times slower.
             order = random_orders(gen, count, n)

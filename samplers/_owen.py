@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from ._qmc import _sobol_direction_numbers, scrambled_sobol_u32
-from ._validate import as_generator, check_batch, check_int, finish
+from ._source import CompiledForm
+from ._validate import ONE_MINUS, as_generator, check_batch, check_int, finish
 
 _U32 = np.uint32
 
@@ -82,6 +83,20 @@ def sobol_owen(n, dim=2, *, rng=None, batch=None):
     seeds = scramble_seeds(as_generator(rng), count, dim)[:, None, :]
     points = nested_uniform_scramble(base, seeds)                    # (count, n, dim)
     return finish(points * (1.0 / 2.0**32), batch)
+
+
+def _owen_draws(gen, count, n, dim):
+    """What sobol_owen uses: the shared digits (n, dim) and its seeds (count, dim)."""
+    return sobol_base(n, dim)[0], scramble_seeds(gen, count, dim)
+
+
+def _owen_build(draws, n, dim):
+    digits, seeds = draws
+    points = nested_uniform_scramble(digits[None], seeds[:, None, :])
+    return np.minimum(points * (1.0 / 2.0**32), ONE_MINUS)
+
+
+SOBOL_OWEN_FORM = CompiledForm(_owen_draws, _owen_build, layout="digits")
 
 
 def scramble_seeds(gen, count, dim):

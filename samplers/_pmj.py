@@ -6,6 +6,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ._source import CompiledForm
 from ._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
 
 # Coordinates are kept as 53-bit fixed-point integers, so every stratum index is
@@ -60,7 +61,7 @@ def _sibling_xors() -> np.ndarray:
 def pmj02_draws(gen, count, n):
     """The 53-bit integers pmj02 draws, point by point, uint64 (count, n, 2): point 0's
     coordinates, then each doubling's jitter, dimension 0 before 1 (the order of the
-    generator calls, which raytrace's compiled path repeats by calling this)."""
+    generator calls; `PMJ02_FORM` draws through it)."""
     draws = np.empty((count, n, 2), dtype=np.uint64)
     draws[:, 0] = gen.integers(0, 2**_BITS, size=(count, 2), dtype=np.uint64)
     size = 1
@@ -70,6 +71,15 @@ def pmj02_draws(gen, count, n):
             draws[:, size:size + new, d] = gen.integers(0, 2**_BITS, size=(count, new), dtype=np.uint64)
         size *= 2
     return draws
+
+
+def _pmj02_build(draws, n, dim):
+    from .kernels import pmj02_points
+
+    return pmj02_points(draws, _sibling_xors())
+
+
+PMJ02_FORM = CompiledForm(lambda gen, count, n, dim: pmj02_draws(gen, count, n), _pmj02_build)
 
 
 def pmj02(n, dim=2, *, rng=None, batch=None):

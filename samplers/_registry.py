@@ -6,10 +6,11 @@ from dataclasses import dataclass
 
 from ._cmj import cmj
 from ._nqueens import nqueens
-from ._owen import sobol_owen
-from ._pmj import pmj02
+from ._owen import SOBOL_OWEN_FORM, sobol_owen
+from ._pmj import PMJ02_FORM, pmj02
 from ._qmc import halton, poisson, sobol
-from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
+from ._source import CompiledForm
+from ._stratified import JITTERED_FORM, UNIFORM_FORM, grid4d, jittered, multijitter, nrooks, uniform
 
 
 @dataclass(frozen=True)
@@ -17,7 +18,9 @@ class SamplerInfo:
     """A registered sampler and its facts.
 
     ``dims`` is the tuple of allowed dimensions (``None``: any); ``unbiased`` says
-    whether every point is uniformly distributed, so pixel estimates are unbiased.
+    whether every point is uniformly distributed, so pixel estimates are unbiased;
+    ``compiled`` is the sampler's `CompiledForm` (its draws and the routine that
+    builds points from them), or None where only the numpy function exists.
     """
 
     name: str
@@ -27,14 +30,18 @@ class SamplerInfo:
     default_dim: int = 2
     dims: tuple[int, ...] | None = None
     unbiased: bool = True
+    compiled: CompiledForm | None = None
 
 
 _REGISTRY: dict[str, SamplerInfo] = {}
 
 
 def register(name, function, *, summary="", reference="", default_dim=2, dims=None,
-             unbiased=True, replace=False):
+             unbiased=True, compiled=None, replace=False):
     """Register ``function(n, dim=2, *, rng=None, batch=None)`` under ``name``.
+
+    ``compiled``, a `CompiledForm`, lets compiled consumers (the renderer's numba
+    engine) build the sampler's points from its own draws without knowing its name.
 
     Examples
     --------
@@ -51,10 +58,12 @@ def register(name, function, *, summary="", reference="", default_dim=2, dims=No
         raise ValueError(f"name must be a non-empty string without spaces or commas, got {name!r}")
     if not callable(function):
         raise TypeError(f"function must be callable, got {function!r}")
+    if compiled is not None and not isinstance(compiled, CompiledForm):
+        raise TypeError(f"compiled must be a samplers.CompiledForm or None, got {compiled!r}")
     if name in _REGISTRY and not replace:
         raise ValueError(f"a sampler named {name!r} is already registered; pass replace=True")
     _REGISTRY[name] = SamplerInfo(name, function, summary, reference, default_dim,
-                                  None if dims is None else tuple(dims), unbiased)
+                                  None if dims is None else tuple(dims), unbiased, compiled)
 
 
 def unregister(name):
@@ -81,6 +90,8 @@ def names() -> list[str]:
     return list(_REGISTRY)
 
 
+_FORMS = {"uniform": UNIFORM_FORM, "jittered": JITTERED_FORM, "sobol-owen": SOBOL_OWEN_FORM,
+          "pmj02": PMJ02_FORM}
 _BUILTIN = [
     ("uniform", uniform, "independent uniform points", "-", 2, None, True),
     ("jittered", jittered, "one point per cell of the most even grid (a x b, closest to square)",
@@ -108,4 +119,4 @@ _BUILTIN = [
 ]
 for _args in _BUILTIN:
     register(_args[0], _args[1], summary=_args[2], reference=_args[3], default_dim=_args[4],
-             dims=_args[5], unbiased=_args[6])
+             dims=_args[5], unbiased=_args[6], compiled=_FORMS.get(_args[0]))

@@ -7,7 +7,9 @@ import math
 import numpy as np
 
 from ._factor import balanced_factors
-from ._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
+from ._source import CompiledForm
+from ._validate import ONE_MINUS, as_generator, check_batch, check_dim_allowed, check_int, finish
+
 
 def uniform(n, dim=2, *, rng=None, batch=None):
     """Independent uniform points in [0, 1)^dim.
@@ -108,6 +110,18 @@ def jittered(n, dim=2, *, rng=None, batch=None, strata=None):
     strata = balanced_factors(n, dim) if strata is None else _check_strata(strata, n, dim)
     points = as_generator(rng).random((batch or 1, n, dim))
     return finish(_product_grid(points, strata), batch)
+
+
+def _uniform_draws(gen, count, n, dim):
+    return gen.random((count, n, dim))
+
+
+UNIFORM_FORM = CompiledForm(_uniform_draws, lambda draws, n, dim: np.minimum(draws, ONE_MINUS),
+                            layout="strata", grid=None, permuted=False)
+JITTERED_FORM = CompiledForm(
+    _uniform_draws,
+    lambda draws, n, dim: np.minimum(_product_grid(draws.copy(), balanced_factors(n, dim)), ONE_MINUS),
+    layout="strata", grid=balanced_factors)
 
 
 def grid4d(n, dim=4, *, rng=None, batch=None):

@@ -7,9 +7,9 @@ import pytest
 from scipy import integrate
 
 from raytrace import load_scene, reference, render
-from raytrace._disk_exact import _axis_ramps, _disk_mean, corner_integral, ramp_integral
+from raytrace.exact._disk import _axis_ramps, _disk_mean, corner_integral, ramp_integral
 from raytrace.camera import ThinLensCamera
-from raytrace.exact import _camera_rectangles
+from raytrace.exact._rectangles import camera_rectangles as _camera_rectangles
 
 R = 0.7
 

@@ -7,11 +7,9 @@ from hypothesis import given, strategies as st
 import samplers
 from raytrace import builtin_scenes, load_scene, render
 from raytrace import _kernels
-from raytrace._compiled import NUMBA_MIN_RAYS, choose_engine, draw_groups
-from raytrace.render import camera_samples
+from raytrace._compiled import NUMBA_MIN_RAYS, choose_engine, compiled_forms, draw_groups
+from raytrace import camera_samples, sample_groups
 from raytrace.scene import scene_from_dict
-from samplers._stratified import _product_grid
-from samplers._validate import finish
 from raytrace.worlds import MeshWorld, checkerboard_mesh
 
 PEERS = ["benchmarks/peer_scenes/checker-horizon.toml", "benchmarks/peer_scenes/rect-lens.toml"]
@@ -61,23 +59,25 @@ def test_other_apertures_agree(aperture, disk_map):
     assert np.max(np.abs(a - render(scene, "jittered", 9, rng=1, engine="numpy"))) <= 1e-12
 
 
-@pytest.mark.parametrize("name", ["motion", "rect-defocus", "checker-horizon"])
-def test_draws_rebuild_exactly_the_samples_of_stratified_groups(name):
-    """The kernel builds jittered samples from `draw_groups`: the same numbers as
-    samplers.stratified_groups, in the same order, give the same samples."""
-    scene = load_scene(PEERS[0]) if name == "checker-horizon" else load_scene(name)
-    spp, count = 12, 7
-    expected = camera_samples(scene, "jittered", spp, "shuffled", np.random.default_rng(3), count)
-    pixel_u, lens_u, time_u, lens_order, time_order = draw_groups(
-        scene, spp, "shuffled", np.random.default_rng(3), count)
-    def jitter(u, dim):               # what samplers.jittered makes of its uniforms
-        return finish(_product_grid(u.copy(), samplers.balanced_factors(spp, dim)), count)
+COMPILED = [name for name in samplers.names() if samplers.info(name).compiled is not None]
 
-    rebuilt = [jitter(pixel_u, 2)]
-    for u, order, dim in ((lens_u, lens_order, 2), (time_u, time_order, 1)):
-        if u is not None:
-            rebuilt.append(np.take_along_axis(jitter(u, dim), order[..., None], axis=1))
-    assert np.array_equal(np.concatenate(rebuilt, axis=-1), expected)
+
+@pytest.mark.parametrize("name", ["motion", "rect-defocus", "checker-horizon"])
+@pytest.mark.parametrize("sampler", COMPILED)
+def test_compiled_forms_rebuild_exactly_the_samples_of_stratified_groups(name, sampler):
+    """The compiled path draws through each group's `CompiledForm` (`draw_groups`): the
+    same numbers as samplers.stratified_groups, in the same order, give the same samples."""
+    scene = load_scene(PEERS[0]) if name == "checker-horizon" else load_scene(name)
+    groups, count = sample_groups(scene), 5
+    for spp in (1, 7, 12, 64):
+        expected = camera_samples(scene, sampler, spp, "shuffled", np.random.default_rng(3), count)
+        forms = compiled_forms(sampler, "shuffled", groups)
+        drawn = draw_groups(groups, forms, spp, "shuffled", np.random.default_rng(3), count)
+        rebuilt = []
+        for form, dim, (draws, order) in zip(forms, groups, drawn):
+            points = form.build(draws, spp, dim)
+            rebuilt.append(points if order is None else np.take_along_axis(points, order[..., None], axis=1))
+        assert np.array_equal(np.concatenate(rebuilt, axis=-1), expected), spp
 
 
 def test_rays_parallel_to_the_plane_see_the_background():
@@ -115,14 +115,3 @@ def test_uniform_groups_are_never_permuted():
     c = samplers.stratified_groups(16, (2, 2), sampler="jittered", rng=9, batch=3)
     d = samplers.stratified_groups(16, (2, 2), sampler="jittered", rng=9, batch=3, pairing="identity")
     assert not np.array_equal(c, d)
-
-
-def test_pmj02_draws_rebuild_exactly_the_samples_of_stratified_groups():
-    from raytrace._compiled import draw_pmj02
-
-    scene = load_scene(PEERS[1])
-    for spp in (1, 7, 16, 64):
-        expected = camera_samples(scene, "pmj02", spp, "shuffled", np.random.default_rng(4), 5)
-        pixel, lens, order = draw_pmj02(scene, spp, "shuffled", np.random.default_rng(4), 5)
-        rebuilt = np.concatenate([pixel, np.take_along_axis(lens, order[..., None], axis=1)], axis=-1)
-        assert np.array_equal(rebuilt, expected), spp

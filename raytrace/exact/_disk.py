@@ -10,7 +10,7 @@ the disk |l| <= R needs only three closed forms,
     int_D 1 = pi R^2,   J(a) = int_D (x - a)_+,   I(a, b) = int_D (x - a)_+ (y - b)_+,
 
 the odd terms vanishing by symmetry. Occlusion is inclusion-exclusion over the nearer
-rectangles, as for the square lens (raytrace.exact, route 2).
+rectangles, as for the square lens (`_rectangles`).
 """
 
 from __future__ import annotations
@@ -19,6 +19,8 @@ import itertools
 import math
 
 import numpy as np
+
+from ._rectangles import film_axis, first_hit_terms, member_optics
 
 
 def ramp_integral(a, radius):
@@ -120,8 +122,6 @@ def _fill_nan(x):
 
 def _axis_ramps(camera, rects, members, axis):
     """`_overlap_ramps` for every column (axis 0) or row (axis 1) of the film."""
-    from .exact import film_axis, member_optics
-
     count, step, start, direction = film_axis(camera, axis)
     lo = start if direction > 0 else start - step              # each pixel line's low edge
     lines_lo, lines_hi = [], []
@@ -154,7 +154,7 @@ def _disk_mean(x_ramps, y_ramps, radius):
     return total / area
 
 
-def rectangles_disk(camera, world, rects, first_hit_terms):
+def rectangles_disk(camera, world, rects):
     """Exact image of static fronto-parallel rectangles through a round thin lens."""
     image = np.full((camera.rows, camera.columns), float(world.background))
     radius = camera.lens_radius_m

@@ -1,0 +1,43 @@
+"""Camera samples: which dimensions a scene uses, and the numpy samples for them.
+
+Shared by the numpy path (`render.trace_pixels`) and the compiled path
+(`raytrace._compiled`), so that both lay the samples out the same way: pixel (2),
+then lens (2) when the aperture is open, then time (1) when something moves while the
+shutter is open.
+"""
+
+from __future__ import annotations
+
+from samplers import get, info, stratified_groups
+
+
+def sample_groups(scene) -> tuple[int, ...]:
+    """Dimensions the scene uses, in order: pixel (2), lens (2) if R > 0, time (1) if
+    the shutter is open for a while and something moves."""
+    groups = [2]
+    if scene.camera.aperture_radius_mm > 0:
+        groups.append(2)
+    shutter = scene.camera.shutter
+    if shutter[1] > shutter[0] and scene.world.moving:
+        groups.append(1)
+    return tuple(groups)
+
+
+def camera_samples(scene, sampler, spp, strategy, gen, pixels):
+    """(pixels, spp, sum(groups)) samples in [0, 1): pixel, then lens, then time."""
+    groups = sample_groups(scene)
+    if strategy == "joint":
+        fn = sampler if callable(sampler) else get(sampler)
+        return fn(spp, sum(groups), rng=gen, batch=pixels)
+    pairing = "identity" if strategy == "identity" else "shuffled"
+    return stratified_groups(spp, groups, sampler=group_samplers(sampler, groups), rng=gen,
+                             pairing=pairing, batch=pixels)
+
+
+def group_samplers(sampler, groups):
+    """One sampler per group; a 2D-only sampler (nqueens, multijitter, cmj) draws the
+    1D time group as 1D jittered, which is also its own 1D projection."""
+    if callable(sampler):
+        return [sampler] * len(groups)
+    dims = info(sampler).dims
+    return [sampler if dims is None or g in dims else "jittered" for g in groups]

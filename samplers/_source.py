@@ -1,0 +1,65 @@
+"""The sample-source protocol: a sampler's compiled form, owned by the registry.
+
+A registered sampler may carry a `CompiledForm`: the numbers it draws from the
+generator (``draw``) and the routine that builds its points from them (``build``).
+A renderer's compiled path asks the registry for the form (`samplers.info(name).compiled`)
+and never a sampler's name, so a new sampler with a form takes that path unchanged.
+A form must draw exactly what the numpy sampler draws, in the same order, and build
+exactly the points it returns: then both paths see the same samples from one seed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+LAYOUTS = ("points", "strata", "digits")
+
+
+@dataclass(frozen=True)
+class CompiledForm:
+    """How a sampler's points are made from its draws, for compiled consumers.
+
+    Attributes
+    ----------
+    draw : callable
+        ``draw(gen, count, n, dim) -> draws``: every number ``sampler(n, dim, rng=gen,
+        batch=count)`` takes from the `numpy.random.Generator` ``gen``, in its order.
+    build : callable
+        ``build(draws, n, dim) -> ndarray (count, n, dim)``: the points the sampler
+        returns for those draws, bit for bit (it may be compiled code).
+    layout : {'points', 'strata', 'digits'}
+        What a consumer may do besides calling ``build``: 'points', nothing (trace the
+        built points); 'strata', ``draws`` are uniforms (count, n, dim) and a point's
+        coordinate k is ``(u + cell_k) / grid_k`` with its cell in C order of
+        ``grid(n, dim)`` (``grid`` None: the uniform itself), computable per sample
+        by `samplers.kernels.stratum_coordinate`; 'digits', ``draws`` are
+        ``(digits (n, dim), seeds (count, dim))`` 32-bit Sobol digits and Owen scramble
+        seeds, a coordinate being `samplers.kernels.owen_coordinate` (digit, seed).
+    grid : callable, optional
+        For 'strata': ``grid(n, dim) -> tuple`` of cells per dimension.
+    permuted : bool
+        Whether padding (`stratified_groups`) reorders this sampler's group by a random
+        permutation; False where a permutation changes nothing in distribution
+        (independent uniform points), which skips its draws.
+    """
+
+    draw: Callable
+    build: Callable
+    layout: str = "points"
+    grid: Callable | None = None
+    permuted: bool = True
+
+    def __post_init__(self):
+        if self.layout not in LAYOUTS:
+            raise ValueError(f"layout must be one of {LAYOUTS}, got {self.layout!r}")
+        if not callable(self.draw) or not callable(self.build):
+            raise TypeError(f"draw and build must be callable, got {self.draw!r}, {self.build!r}")
+        if self.layout == "strata" and self.grid is not None and not callable(self.grid):
+            raise TypeError(f"grid must be callable or None, got {self.grid!r}")
+
+    def points(self, gen, count, n, dim) -> np.ndarray:
+        """``build(draw(gen, count, n, dim), n, dim)``: (count, n, dim) float64."""
+        return self.build(self.draw(gen, count, n, dim), n, dim)

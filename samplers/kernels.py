@@ -1,0 +1,124 @@
+"""samplers' compiled routines (numba): points rebuilt from a sampler's own draws.
+
+Importing this module imports numba (about 0.3 s), so nothing else in `samplers`
+imports it at load time; the compiled forms of the registry (`CompiledForm`) load it
+when they build points, and `raytrace`'s kernels call its per-coordinate routines
+inside their loops. Each routine repeats, number for number, what the numpy sampler
+computes from the same draws:
+
+- `stratum_coordinate`: one coordinate of `uniform` or `jittered` from its uniform;
+- `owen_coordinate`: one coordinate of `sobol_owen` from its Sobol digits and seed;
+- `pmj02_points`: whole `pmj02` patterns from its 53-bit draws.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+try:
+    import numba
+except ImportError:                     # pragma: no cover - numba is a dependency
+    numba = None
+
+from ._validate import ONE_MINUS
+
+
+def available() -> bool:
+    """Whether numba is installed, so the compiled routines run compiled."""
+    return numba is not None
+
+
+def jit(function=None, *, inline=False):
+    """numba.njit with samplab's options (cached on disk, no fast-math, numpy's error
+    model: x / 0 gives inf or nan as in the numpy path), or the function itself where
+    numba is absent.
+
+    ``inline=True`` inlines a scalar helper into its callers at numba's IR level.
+    """
+    if function is None:
+        return lambda f: jit(f, inline=inline)
+    if numba is None:
+        return function
+    options = {"inline": "always"} if inline else {}
+    return numba.njit(cache=True, nogil=True, fastmath=False, error_model="numpy", **options)(function)
+
+
+@jit(inline=True)
+def stratum_coordinate(u, cell, count, scale, jittered):
+    """One coordinate of a uniform (jittered=False) or jittered point drawn from the
+    uniform ``u``: (u + cell) / count as `samplers.jittered` computes it, then clipped
+    below 1. ``scale`` is 1 / count when count is a power of two (the product is then
+    the quotient exactly, and far cheaper), else 0."""
+    if not jittered:
+        return min(u, ONE_MINUS)
+    x = (u + cell) * scale if scale != 0.0 else (u + cell) / count
+    return min(x, ONE_MINUS)
+
+
+_U = np.uint64
+_MASK32 = np.uint64(0xFFFFFFFF)
+_M1, _M2 = np.uint64(0xAAAAAAAA), np.uint64(0x55555555)
+_M3, _M4 = np.uint64(0xCCCCCCCC), np.uint64(0x33333333)
+_M5, _M6 = np.uint64(0xF0F0F0F0), np.uint64(0x0F0F0F0F)
+_M7, _M8 = np.uint64(0xFF00FF00), np.uint64(0x00FF00FF)
+_H1, _H2 = np.uint64(0x6C50B47C), np.uint64(0xB82F1E52)
+_H3, _H4 = np.uint64(0xC7AFE638), np.uint64(0x8D22F6E6)
+_ONE, _TWO, _FOUR, _EIGHT, _SIXTEEN = _U(1), _U(2), _U(4), _U(8), _U(16)
+
+
+@jit(inline=True)
+def _reverse32(x):
+    """`samplers._owen.reverse_bits` on 32 bits held in a uint64."""
+    x = ((x & _M1) >> _ONE) | ((x & _M2) << _ONE)
+    x = ((x & _M3) >> _TWO) | ((x & _M4) << _TWO)
+    x = ((x & _M5) >> _FOUR) | ((x & _M6) << _FOUR)
+    x = ((x & _M7) >> _EIGHT) | ((x & _M8) << _EIGHT)
+    return ((x >> _SIXTEEN) | (x << _SIXTEEN)) & _MASK32
+
+
+@jit(inline=True)
+def owen_coordinate(digits, seed):
+    """`nested_uniform_scramble` of one 32-bit value, as a coordinate in [0, 1):
+    uint32 wrap-around is uint64 arithmetic masked to 32 bits."""
+    x = _reverse32(digits)
+    x = (x + seed) & _MASK32
+    x ^= (x * _H1) & _MASK32
+    x ^= (x * _H2) & _MASK32
+    x ^= (x * _H3) & _MASK32
+    x ^= (x * _H4) & _MASK32
+    return min(float(_reverse32(x)) * (1.0 / 4294967296.0), ONE_MINUS)
+
+
+_PMJ_BITS = 53
+
+
+@jit
+def pmj02_points(draws, xors):
+    """`pmj02`'s patterns from its draws, as float64 (count, n, 2).
+
+    ``draws`` (count, n, 2) holds, point by point, the 53-bit integers pmj02 draws
+    (`samplers._pmj.pmj02_draws`); the construction (each new point in the empty
+    sibling stratum of its XOR partner) is the one of `pmj02`.
+    """
+    count, n = draws.shape[0], draws.shape[1]
+    points = np.empty((n, 2), dtype=np.uint64)
+    out = np.empty((count, n, 2))
+    full = np.uint64(2**_PMJ_BITS - 1)
+    for p in range(count):
+        points[0, 0] = draws[p, 0, 0]
+        points[0, 1] = draws[p, 0, 1]
+        size, level = 1, 0
+        while size < n:
+            new = min(size, n - size)
+            free = np.uint64(_PMJ_BITS - level - 1)
+            mask = full >> np.uint64(level + 1)
+            for d in range(2):
+                for i in range(new):
+                    partner = points[i ^ xors[d, level], d]
+                    sibling = ((partner >> free) ^ np.uint64(1)) << free
+                    points[size + i, d] = sibling | (draws[p, size + i, d] & mask)
+            size, level = 2 * size, level + 1
+        for i in range(n):
+            out[p, i, 0] = min(float(points[i, 0]) * (1.0 / 2.0**_PMJ_BITS), ONE_MINUS)
+            out[p, i, 1] = min(float(points[i, 1]) * (1.0 / 2.0**_PMJ_BITS), ONE_MINUS)
+    return out

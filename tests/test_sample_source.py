@@ -1,0 +1,116 @@
+"""The sample-source protocol: compiled forms equal their numpy samplers, and a newly
+registered sampler with a form takes the renderer's compiled path with no edit there."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+import samplers
+from raytrace import load_scene, render
+
+COMPILED = [name for name in samplers.names() if samplers.info(name).compiled is not None]
+
+
+@settings(max_examples=60, deadline=None)
+@given(name=st.sampled_from(COMPILED), n=st.integers(1, 300), dim=st.integers(1, 6),
+       count=st.integers(1, 4), seed=st.integers(0, 2**32 - 1))
+def test_every_form_builds_its_samplers_points_from_the_same_draws(name, n, dim, count, seed):
+    entry = samplers.info(name)
+    if entry.dims is not None:
+        dim = entry.dims[0]
+    expected = entry.function(n, dim, rng=seed, batch=count)
+    gen = np.random.default_rng(seed)
+    got = entry.compiled.points(gen, count, n, dim)
+    assert got.shape == (count, n, dim) and got.dtype == np.float64
+    assert np.array_equal(got, expected)
+    # and nothing is left in the generator that the numpy sampler would not have taken
+    after = np.random.default_rng(seed)
+    entry.function(n, dim, rng=after, batch=count)
+    assert gen.random() == after.random()
+
+
+def _fibonacci_lattice(n, dim):
+    """A rank-1 lattice (Korobov, generator 1, 3, 9, ... mod n): one fixed point set."""
+    generator = np.array([pow(3, k, max(n, 1)) for k in range(dim)], dtype=np.float64)
+    return np.outer(np.arange(n), generator) / n % 1.0
+
+
+def _lattice_draws(gen, count, n, dim):
+    return gen.random((count, 1, dim))
+
+
+def _lattice_build(draws, n, dim):
+    CALLS["build"] += 1
+    return np.minimum((_fibonacci_lattice(n, dim)[None] + draws) % 1.0, samplers.ONE_MINUS)
+
+
+def shifted_lattice(n, dim=2, *, rng=None, batch=None):
+    """A randomly shifted rank-1 lattice (Cranley and Patterson 1976)."""
+    CALLS["numpy"] += 1
+    n, batch = samplers.check_int(n, "n"), samplers.check_batch(batch)
+    gen = samplers.as_generator(rng)
+    points = _lattice_build(_lattice_draws(gen, batch or 1, n, dim), n, dim)
+    CALLS["build"] -= 1
+    return points if batch is not None else points[0]
+
+
+CALLS = {"numpy": 0, "build": 0}
+
+
+@pytest.fixture
+def lattice():
+    form = samplers.CompiledForm(_lattice_draws, _lattice_build)
+    samplers.register("test-lattice", shifted_lattice, summary="shifted lattice", compiled=form)
+    CALLS.update(numpy=0, build=0)
+    yield "test-lattice"
+    samplers.unregister("test-lattice")
+
+
+@pytest.mark.parametrize("scene", ["rect-defocus", "motion", "checker-tilted"])
+@pytest.mark.parametrize("strategy", ["shuffled", "identity", "joint"])
+def test_a_new_sampler_with_a_form_takes_the_compiled_path(lattice, scene, strategy):
+    compiled = render(scene, lattice, 8, strategy=strategy, rng=5, engine="numba")
+    assert CALLS["build"] > 0 and CALLS["numpy"] == 0       # built by its form, not by numpy
+    reference = render(scene, lattice, 8, strategy=strategy, rng=5, engine="numpy")
+    assert CALLS["numpy"] > 0
+    assert np.max(np.abs(compiled - reference)) <= 1e-12
+
+
+def test_a_sampler_without_a_form_is_drawn_by_numpy_and_traced(lattice):
+    samplers.register("test-lattice-plain", shifted_lattice)
+    try:
+        a = render("rect-defocus", "test-lattice-plain", 8, rng=5, engine="numba")
+        assert CALLS["numpy"] > 0 and CALLS["build"] == 0
+        b = render("rect-defocus", "test-lattice-plain", 8, rng=5, engine="numpy")
+        assert np.max(np.abs(a - b)) <= 1e-12
+    finally:
+        samplers.unregister("test-lattice-plain")
+
+
+@pytest.mark.parametrize("layout", ["strata", "digits"])
+def test_the_per_sample_layouts_serve_new_samplers_too(layout):
+    """A sampler that declares the jittered or Owen layout is rebuilt per sample."""
+    source = {"strata": "jittered", "digits": "sobol-owen"}[layout]
+    form = samplers.info(source).compiled
+    samplers.register(f"test-{layout}", samplers.get(source), compiled=form)
+    try:
+        for scene in ("rect-defocus", "motion"):
+            a = render(scene, f"test-{layout}", 16, rng=2, engine="numba")
+            b = render(scene, source, 16, rng=2, engine="numpy")
+            assert np.max(np.abs(a - b)) <= 1e-12
+    finally:
+        samplers.unregister(f"test-{layout}")
+
+
+def test_joint_with_a_dimension_the_sampler_cannot_make_is_the_numpy_error():
+    for engine in ("numpy", "numba"):
+        with pytest.raises(ValueError, match="dim must be one of 2 for sampler 'pmj02'"):
+            render(load_scene("rect-defocus"), "pmj02", 4, strategy="joint", rng=0, engine=engine)
+
+
+def test_forms_are_checked_when_registered():
+    with pytest.raises(ValueError, match="layout must be one of"):
+        samplers.CompiledForm(_lattice_draws, _lattice_build, layout="fused")
+    with pytest.raises(TypeError, match="compiled must be a samplers.CompiledForm"):
+        samplers.register("test-bad", shifted_lattice, compiled=_lattice_build)
+    assert "test-bad" not in samplers.names()
