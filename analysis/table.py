@@ -151,7 +151,7 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
     from samplers import check_int
 
     from . import __version__
-    from .progress import Progress
+    from ._progress import progress_bar
     from .variance import adaptive_blur as blur
 
     scene = raytrace.load_scene(scene)
@@ -184,19 +184,19 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
     reference = raytrace.reference(scene)
     jobs = [(scene, name, spp, strategy, case_seed(seed, name, spp, strategy, t))
             for name, spp, strategy in cases for t in range(trials)]
-    bar = Progress(len(jobs), progress, label=f"samplab table {scene.name}")
+    bar = progress_bar(len(jobs), progress, label=f"samplab table {scene.name}")
     results = []
     try:
         if workers == 1:
             for job in jobs:
                 results.append(_trial(job))
-                bar.step()
+                bar.update()
         else:
             context = multiprocessing.get_context("fork")
             with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
                 for result in pool.map(_trial, jobs, chunksize=max(1, trials // 4)):
                     results.append(result)
-                    bar.step()
+                    bar.update()
     finally:
         bar.close()
 

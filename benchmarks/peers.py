@@ -228,7 +228,7 @@ def markdown(result):
 
 def chart(result, path):
     """RMSE against seconds per render, both programs' samplers, one panel per scene."""
-    from analysis.style import pyplot, save
+    from analysis.figures.style import pyplot, save
 
     plt = pyplot()
     fig, axes = plt.subplots(1, len(result["scenes"]), figsize=(7 * len(result["scenes"]), 6.2),

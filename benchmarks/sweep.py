@@ -25,7 +25,7 @@ def main():
     # Imported here, not at the top: Dask's worker processes re-import this file as
     # their main module, from a folder where _path is not importable.
     import _path  # noqa: F401  (must precede the samplers import)
-    from analysis.sweep import load_sweep, run_sweep
+    from analysis.studies.sweep import load_sweep, run_sweep
 
     with tempfile.TemporaryDirectory() as folder:
         path = Path(folder) / "bench.toml"

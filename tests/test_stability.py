@@ -2,7 +2,7 @@
 
 import pytest
 
-from analysis.stability import CHECKS, stability_report, to_markdown
+from analysis.studies.stability import CHECKS, stability_report, to_markdown
 
 # What each failure mode measured on the seeded quick run (see `samplab stability`).
 EXPECTED = {name: "yes" for name in CHECKS}

@@ -10,7 +10,7 @@ import time
 
 import pytest
 
-from analysis.sweep import load_sweep, read_table, run_sweep
+from analysis.studies.sweep import load_sweep, read_table, run_sweep
 
 SWEEP = """name = "t"
 seed = 5

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import json
-import sys
 
 FORMATS = ("csv", "json", "npy", "utk", "psa")
 
@@ -21,14 +20,6 @@ def add_commands(commands):
     samples.add_argument("--format", choices=FORMATS, default="csv")
     samples.add_argument("-o", "--output", default=None, help="file (default: stdout; npy needs -o)")
     samples.set_defaults(run=run_samples)
-
-    analyse = commands.add_parser("analyse", help="every point-set metric of a UTK, PSA or "
-                                  ".npy file")
-    analyse.add_argument("file")
-    analyse.add_argument("--format", choices=("markdown", "json"), default="markdown")
-    analyse.add_argument("--k-max", type=int, default=None,
-                         help="periodogram frequencies (default: 6 sqrt(n), 16 .. 512)")
-    analyse.set_defaults(run=run_analyse)
 
 
 def run_samplers(args):
@@ -50,7 +41,7 @@ def run_samples(args):
     import numpy as np
 
     import samplers
-    from ._io import atomic_open, write_text
+    from .._io import atomic_open, write_text
 
     info = samplers.info(args.sampler)
     if args.format == "npy" and args.output is None:
@@ -63,27 +54,9 @@ def run_samples(args):
         with atomic_open(args.output, "wb") as handle:
             np.save(handle, points)
         return 0
-    from .formats import to_psa, to_utk
+    from ..formats import to_psa, to_utk
 
     writers = {"csv": _csv_text, "json": lambda p: json.dumps(p.tolist()) + "\n",
                "utk": to_utk, "psa": to_psa}
     write_text(args.output, writers[args.format](points))
-    return 0
-
-
-def run_analyse(args):
-    from .formats import read_points
-    from .pointset import point_metrics
-
-    metrics = point_metrics(read_points(args.file), args.k_max)
-    if args.format == "json":
-        # NaN (a metric the frequency window could not reach) is not JSON: null
-        print(json.dumps({k: None if v != v else v for k, v in metrics.items()}))
-    else:
-        print(f"{args.file}: {metrics['realisations']} realisations of {metrics['n']} points "
-              f"(periodogram to k_max = {metrics['k_max']})")
-        print("| metric | value |\n|---|---|")
-        for key, value in metrics.items():
-            if key not in ("realisations", "n", "k_max"):
-                print(f"| {key} | {value:.6g} |")
     return 0

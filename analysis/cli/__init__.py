@@ -1,11 +1,16 @@
-"""The ``samplab`` command line: a thin root that dispatches to one module per command."""
+"""The ``samplab`` command line: a thin root that dispatches to one module per command.
+
+Each module registers its own commands (``add_commands``) and only parses arguments
+and prints; the work is done by the library (`analysis`, `raytrace`, `samplers`),
+which never imports this package. Shared option parsers live in `_options`.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 
-from . import __version__
+from .. import __version__
 
 
 class _Parser(argparse.ArgumentParser):
@@ -20,14 +25,14 @@ class UsageError(Exception):
 
 
 def _build_parser() -> argparse.ArgumentParser:
-    from . import _cli_analysis, _cli_raytrace, _cli_samples, _cli_table, _demo
+    from . import convergence, figures, pointsets, samples, scenes, stability, sweep, table
 
     parser = _Parser(prog="samplab", description="Measure how well sampling patterns "
                      "integrate pixels.")
     parser.add_argument("--version", action="version", version=f"samplab {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     commands.required = True
-    for module in (_cli_samples, _cli_raytrace, _cli_table, _cli_analysis, _demo):
+    for module in (samples, pointsets, scenes, table, figures, stability, sweep, convergence):
         module.add_commands(commands)
     return parser
 
@@ -48,7 +53,3 @@ def main(argv=None) -> int:
         return 130
     except BrokenPipeError:
         return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

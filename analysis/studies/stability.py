@@ -22,7 +22,7 @@ def check(name):
 
 
 def _ratio_rows(scene, names, spp, trials, **kw):
-    from .table import error_table
+    from ..table import error_table
 
     result = error_table(scene, names, [spp], trials, seed=0, workers=1, **kw)
     rows = {(r["sampler"], r["strategy"]): r for r in result["rows"]}
@@ -63,7 +63,7 @@ def jittered_prime(quick):
     trials = 8 if quick else 32
     out = {}
     for spp in (16, 17):
-        from .table import error_table
+        from ..table import error_table
         result = error_table("checker-tilted", ["uniform", "jittered"], [spp], trials, seed=0, workers=1)
         rows = {r["sampler"]: r for r in result["rows"]}
         out[spp] = rows["jittered"]["rmse"] / rows["uniform"]["rmse"]
@@ -270,7 +270,7 @@ def extreme_sizes(quick):
 @check("four-corners-slivers")
 def four_corners_slivers(quick):
     trials = 4 if quick else 16
-    from .table import error_table
+    from ..table import error_table
 
     result = error_table("slivers", ["jittered"], [8], trials, seed=0, workers=1,
                          adaptive=("four-corners",), budget=8)

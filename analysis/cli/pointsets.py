@@ -1,19 +1,11 @@
-"""``samplab periodogram``, ``samplab discrepancy`` and ``samplab convergence``."""
+"""``samplab periodogram``, ``samplab discrepancy`` and ``samplab analyse``: point sets."""
 
 from __future__ import annotations
 
 import json
-import sys
 
 
-def _ints(text):
-    try:
-        values = [int(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise ValueError(f"expected comma-separated integers, got {text!r}") from None
-    if not values:
-        raise ValueError(f"expected at least one integer, got {text!r}")
-    return values
+from ._options import check_output, ints
 
 
 def add_commands(commands):
@@ -29,6 +21,14 @@ def add_commands(commands):
     per.add_argument("--data", default=None, help="also write P, radial average, anisotropy (.npz)")
     per.set_defaults(run=run_periodogram)
 
+    analyse = commands.add_parser("analyse", help="every point-set metric of a UTK, PSA or "
+                                  ".npy file")
+    analyse.add_argument("file")
+    analyse.add_argument("--format", choices=("markdown", "json"), default="markdown")
+    analyse.add_argument("--k-max", type=int, default=None,
+                         help="periodogram frequencies (default: 6 sqrt(n), 16 .. 512)")
+    analyse.set_defaults(run=run_analyse)
+
     dis = commands.add_parser("discrepancy", help="discrepancies of a sampler, mean and spread")
     dis.add_argument("sampler")
     dis.add_argument("--n", type=int, required=True)
@@ -38,28 +38,6 @@ def add_commands(commands):
     dis.add_argument("--format", choices=("markdown", "json"), default="markdown")
     dis.set_defaults(run=run_discrepancy)
 
-    con = commands.add_parser("convergence", help="RMSE against n with fitted slopes")
-    source = con.add_mutually_exclusive_group(required=True)
-    source.add_argument("--integrand", help="a name from analysis.INTEGRANDS")
-    source.add_argument("--scene", help="a built-in scene or scene file: pixel RMSE against "
-                        "its exact reference")
-    con.add_argument("--samplers", default="uniform,jittered,nrooks,multijitter,cmj,sobol",
-                     help="names; integrands: NAME+pad for padded 2D groups; scenes: NAME "
-                     "(shuffled), NAME+joint or NAME+identity")
-    con.add_argument("--n", default=None, help="sample counts (default: 16..4096 in powers of "
-                     "two for integrands, 4,16,64,256 spp for scenes)")
-    con.add_argument("--trials", type=int, default=None,
-                     help="default: 64 for integrands, 8 for scenes")
-    con.add_argument("--seed", type=int, default=0)
-    con.add_argument("-o", "--output", required=True, help="PNG chart")
-    con.add_argument("--data", default=None, help="also write the curves and slopes (.json)")
-    con.set_defaults(run=run_convergence)
-
-
-def _check_output(path, suffix, option):
-    if path is not None and not path.lower().endswith(suffix):
-        raise ValueError(f"{option} must name a {suffix} file, got {path!r}")
-
 
 def run_periodogram(args):
     import numpy as np
@@ -67,16 +45,16 @@ def run_periodogram(args):
     import samplers
     from samplers import check_int
 
-    from ._io import atomic_open
-    from .plots import periodogram_figure
-    from .spectrum import anisotropy, mean_periodogram, radial_average
+    from .._io import atomic_open
+    from ..figures.plots import periodogram_figure
+    from ..spectrum import anisotropy, mean_periodogram, radial_average
 
-    _check_output(args.output, ".png", "-o")
-    _check_output(args.data, ".npz", "--data")
+    check_output(args.output, ".png", "-o")
+    check_output(args.data, ".npz", "--data")
     info = samplers.info(args.sampler)
     n = check_int(args.n, "--n")
     check_int(args.trials, "--trials")
-    dims = tuple(_ints(args.dims))
+    dims = tuple(ints(args.dims))
     k_max = args.k_max if args.k_max is not None else max(16, int(2 * np.sqrt(n)))
     dim = max(info.default_dim, max(dims) + 1)
     root = np.random.SeedSequence(args.seed)
@@ -100,7 +78,7 @@ def run_discrepancy(args):
     import samplers
     from samplers import check_int
 
-    from .discrepancy import discrepancies
+    from ..discrepancy import discrepancies
 
     info = samplers.info(args.sampler)
     trials = check_int(args.trials, "--trials", minimum=2)
@@ -120,29 +98,19 @@ def run_discrepancy(args):
     return 0
 
 
-def run_convergence(args):
-    from ._io import atomic_open
-    from .convergence import DEFAULT_COUNTS, convergence
-    from .plots import convergence_figure
+def run_analyse(args):
+    from ..formats import read_points
+    from ..pointset import point_metrics
 
-    _check_output(args.output, ".png", "-o")
-    _check_output(args.data, ".json", "--data")
-    specs = [s for s in args.samplers.split(",") if s]
-    if args.scene is not None:
-        from .convergence import DEFAULT_SCENE_COUNTS, scene_convergence
-        counts = DEFAULT_SCENE_COUNTS if args.n is None else _ints(args.n)
-        trials = 8 if args.trials is None else args.trials
-        result = scene_convergence(args.scene, specs, counts, trials, rng=args.seed)
+    metrics = point_metrics(read_points(args.file), args.k_max)
+    if args.format == "json":
+        # NaN (a metric the frequency window could not reach) is not JSON: null
+        print(json.dumps({k: None if v != v else v for k, v in metrics.items()}))
     else:
-        counts = DEFAULT_COUNTS if args.n is None else _ints(args.n)
-        trials = 64 if args.trials is None else args.trials
-        result = convergence(args.integrand, specs, counts, trials, rng=args.seed)
-    convergence_figure(result, args.output)
-    if args.data:
-        with atomic_open(args.data) as handle:
-            json.dump(result, handle, indent=1)
-    for spec, curve in result["samplers"].items():
-        lo, hi = curve["slope_ci"]
-        print(f"{spec:<16} slope {curve['slope']:+.3f}  95% CI [{lo:+.3f}, {hi:+.3f}]",
-              file=sys.stdout)
+        print(f"{args.file}: {metrics['realisations']} realisations of {metrics['n']} points "
+              f"(periodogram to k_max = {metrics['k_max']})")
+        print("| metric | value |\n|---|---|")
+        for key, value in metrics.items():
+            if key not in ("realisations", "n", "k_max"):
+                print(f"| {key} | {value:.6g} |")
     return 0

@@ -1,6 +1,6 @@
-"""``samplab demo``: what ``make demo`` prints.
+"""``samplab convergence`` (RMSE against n, fitted slopes) and ``samplab demo``.
 
-By default the error tables of the two fronto-parallel checkerboards (edges along the
+``demo`` is what ``make demo`` prints: by default the error tables of the two fronto-parallel checkerboards (edges along the
 image axes, then turned 45 degrees), 16 spp, 16 trials, with the exact references:
 jittered beats uniform on both, N-rooks only on the first. ``--integrand NAME`` prints
 instead the integration error of every sampler on one of `analysis.INTEGRANDS`.
@@ -8,10 +8,31 @@ instead the integration error of every sampler on one of `analysis.INTEGRANDS`.
 
 from __future__ import annotations
 
+import json
+import sys
 import time
+
+from ._options import check_output, ints
 
 
 def add_commands(commands):
+    con = commands.add_parser("convergence", help="RMSE against n with fitted slopes")
+    source = con.add_mutually_exclusive_group(required=True)
+    source.add_argument("--integrand", help="a name from analysis.INTEGRANDS")
+    source.add_argument("--scene", help="a built-in scene or scene file: pixel RMSE against "
+                        "its exact reference")
+    con.add_argument("--samplers", default="uniform,jittered,nrooks,multijitter,cmj,sobol",
+                     help="names; integrands: NAME+pad for padded 2D groups; scenes: NAME "
+                     "(shuffled), NAME+joint or NAME+identity")
+    con.add_argument("--n", default=None, help="sample counts (default: 16..4096 in powers of "
+                     "two for integrands, 4,16,64,256 spp for scenes)")
+    con.add_argument("--trials", type=int, default=None,
+                     help="default: 64 for integrands, 8 for scenes")
+    con.add_argument("--seed", type=int, default=0)
+    con.add_argument("-o", "--output", required=True, help="PNG chart")
+    con.add_argument("--data", default=None, help="also write the curves and slopes (.json)")
+    con.set_defaults(run=run_convergence)
+
     demo = commands.add_parser("demo", help="the quick tour printed by `make demo`")
     demo.add_argument("--integrand", default=None,
                       help="instead of the scenes: a name from analysis.INTEGRANDS")
@@ -26,7 +47,7 @@ def timed_errors(sampler, n, integrand, trials, seed):
     """Errors of ``trials`` independent estimates, and the seconds drawing them took."""
     import numpy as np
 
-    from .convergence import integration_errors, sampler_for
+    from ..convergence import integration_errors, sampler_for
 
     draw = sampler_for(sampler, integrand.dim)
     # Warm-up outside the clock: one-time, per-process caches (the N-queens base
@@ -45,8 +66,8 @@ def run_demo(args):
 
 
 def run_scene_demo(args):
-    from .report import to_markdown
-    from .table import error_table
+    from ..report import to_markdown
+    from ..table import error_table
 
     trials = 16 if args.trials is None else args.trials
     ratios = {}
@@ -68,7 +89,7 @@ def run_integrand_demo(args):
 
     import samplers
 
-    from .integrands import get_integrand
+    from ..integrands import get_integrand
 
     integrand = get_integrand(args.integrand)
     args.trials = 2000 if args.trials is None else args.trials
@@ -103,4 +124,32 @@ def run_integrand_demo(args):
     print("RMSE over independent trials (spawned from one SeedSequence); 'x uniform' is the "
           "ratio to the first row; us/pattern is the time to draw and evaluate one pattern, "
           "after a warm-up call.")
+    return 0
+
+
+def run_convergence(args):
+    from .._io import atomic_open
+    from ..convergence import DEFAULT_COUNTS, convergence
+    from ..figures.plots import convergence_figure
+
+    check_output(args.output, ".png", "-o")
+    check_output(args.data, ".json", "--data")
+    specs = [s for s in args.samplers.split(",") if s]
+    if args.scene is not None:
+        from ..convergence import DEFAULT_SCENE_COUNTS, scene_convergence
+        counts = DEFAULT_SCENE_COUNTS if args.n is None else ints(args.n)
+        trials = 8 if args.trials is None else args.trials
+        result = scene_convergence(args.scene, specs, counts, trials, rng=args.seed)
+    else:
+        counts = DEFAULT_COUNTS if args.n is None else ints(args.n)
+        trials = 64 if args.trials is None else args.trials
+        result = convergence(args.integrand, specs, counts, trials, rng=args.seed)
+    convergence_figure(result, args.output)
+    if args.data:
+        with atomic_open(args.data) as handle:
+            json.dump(result, handle, indent=1)
+    for spec, curve in result["samplers"].items():
+        lo, hi = curve["slope_ci"]
+        print(f"{spec:<16} slope {curve['slope']:+.3f}  95% CI [{lo:+.3f}, {hi:+.3f}]",
+              file=sys.stdout)
     return 0

@@ -61,7 +61,7 @@ def load_sweep(path) -> Sweep:
     import samplers
     from samplers import check_int
 
-    from .integrands import get_integrand
+    from ..integrands import get_integrand
     from raytrace import load_scene
 
     path = Path(path)
@@ -117,7 +117,7 @@ def _has_pyarrow():
 
 def run_case(case, seed, trials, base_dir="."):
     """All trials of one case: a list of row dicts (pure: runs on any worker)."""
-    from .metrics import lag1_autocorrelation
+    from ..metrics import lag1_autocorrelation
 
     rows = []
     if case.kind == "scene":
@@ -142,7 +142,7 @@ def run_case(case, seed, trials, base_dir="."):
     else:
         import samplers
 
-        from .integrands import get_integrand
+        from ..integrands import get_integrand
 
         integrand = get_integrand(case.target)
         draw = samplers.get(case.sampler)
@@ -165,7 +165,7 @@ def _part_path(parts, index):
 
 
 def _write_part(parts, index, rows):
-    from ._io import atomic_open
+    from .._io import atomic_open
 
     with atomic_open(_part_path(parts, index)) as handle:
         writer = csv.DictWriter(handle, fieldnames=COLUMNS, lineterminator="\n")
@@ -194,7 +194,7 @@ def run_sweep(sweep, *, executor="local", scheduler=None, workers=None, resume=F
     resume : bool
         Skip the cases whose part file exists from an earlier, interrupted run.
     """
-    from .progress import Progress
+    from .._progress import progress_bar
 
     sweep = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
     parts = Path(str(sweep.output) + ".parts")
@@ -203,7 +203,7 @@ def run_sweep(sweep, *, executor="local", scheduler=None, workers=None, resume=F
     if not resume:
         for old in parts.glob("case-*.csv"):
             old.unlink()
-    bar = Progress(len(todo), progress, label=f"samplab sweep {sweep.name}")
+    bar = progress_bar(len(todo), progress, label=f"samplab sweep {sweep.name}")
     base = str(sweep.output.parent)
     try:
         if executor == "local":
@@ -226,7 +226,7 @@ def _run_local(sweep, todo, parts, workers, bar, base):
         futures = {pool.submit(run_case, c, sweep.seed, sweep.trials, base): c for c in todo}
         for future in as_completed(futures):
             _write_part(parts, futures[future].index, future.result())
-            bar.step()
+            bar.update()
 
 
 def _run_dask(sweep, todo, parts, workers, scheduler, bar, base, log):
@@ -250,7 +250,7 @@ def _run_dask(sweep, todo, parts, workers, scheduler, bar, base, log):
             case = index[future.key]
             if not _part_path(parts, case.index).exists():
                 _write_part(parts, case.index, future.result())
-            bar.step()
+            bar.update()
     finally:
         client.close()
         if cluster is not None:
@@ -267,7 +267,7 @@ def read_parts(parts):
 
 def combine(sweep, parts):
     """One tidy table of every (case, trial) row, sorted, as parquet or csv."""
-    from ._io import atomic_path
+    from .._io import atomic_path
 
     rows = read_parts(parts)
     rows.sort(key=lambda r: (int(r["case"]), int(r["trial"])))

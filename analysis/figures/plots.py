@@ -11,7 +11,7 @@ def periodogram_figure(pattern, mean_p, title, path):
     """Pattern, mean periodogram (log colour, DC masked), radial average, anisotropy."""
     from matplotlib.colors import LogNorm
 
-    from .spectrum import anisotropy, radial_average
+    from ..spectrum import anisotropy, radial_average
 
     plt = pyplot()
     k_max = (mean_p.shape[0] - 1) // 2

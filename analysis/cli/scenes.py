@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import time
 
+from ._options import check_suffix
+
 
 def add_commands(commands):
     scenes = commands.add_parser("scenes", help="list the built-in scenes")
@@ -41,16 +43,11 @@ def run_scenes(args):
     return 0
 
 
-def _suffix(path, allowed, option):
-    if not any(path.lower().endswith(s) for s in allowed):
-        raise ValueError(f"{option} must end in {' or '.join(allowed)}, got {path!r}")
-
-
 def write_image(path, image):
     """PNG (values clipped to [0, 1], 8 bits, through scikit-image) or .npy, atomically."""
     import numpy as np
 
-    from ._io import atomic_path
+    from .._io import atomic_path
 
     with atomic_path(path) as tmp:
         if path.lower().endswith(".npy"):
@@ -64,7 +61,7 @@ def write_image(path, image):
 def run_render(args):
     from raytrace import load_scene, render
 
-    _suffix(args.output, (".png", ".npy"), "-o")
+    check_suffix(args.output, (".png", ".npy"), "-o")
     scene = load_scene(args.scene)
     if args.resolution is not None:
         scene = with_resolution(scene, args.resolution)
@@ -92,11 +89,11 @@ def run_reference(args):
 
     from raytrace import load_scene, reference
 
-    from ._io import atomic_path
+    from .._io import atomic_path
 
-    _suffix(args.output, (".npy",), "-o")
+    check_suffix(args.output, (".npy",), "-o")
     if args.bound:
-        _suffix(args.bound, (".npy",), "--bound")
+        check_suffix(args.bound, (".npy",), "--bound")
     scene = load_scene(args.scene)
     start = time.perf_counter()
     ref = reference(scene)

@@ -28,7 +28,7 @@ def pyplot():
 
 def save(fig, path):
     """Save a figure atomically (no half-written PNG on failure) and close it."""
-    from ._io import atomic_open
+    from .._io import atomic_open
 
     with atomic_open(path, "wb") as handle:
         fig.savefig(handle, format="png", bbox_inches="tight")

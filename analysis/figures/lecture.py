@@ -59,7 +59,7 @@ def gallery(path, quick):
 def spectra(path, quick):
     from matplotlib.colors import LogNorm
 
-    from .spectrum import mean_periodogram, radial_average
+    from ..spectrum import mean_periodogram, radial_average
 
     plt = pyplot()
     names = ["uniform", "jittered", "nrooks", "multijitter", "sobol"] + ([] if quick else ["poisson"])
@@ -180,7 +180,7 @@ def motion_blur(path, quick):
 
 
 def error_table_figure(path, quick):
-    from .table import error_table
+    from ..table import error_table
 
     plt = pyplot()
     trials = 4 if quick else 16
@@ -201,7 +201,7 @@ def error_table_figure(path, quick):
 
 
 def convergence_figure(path, quick):
-    from .convergence import convergence
+    from ..convergence import convergence
     from .plots import convergence_figure as draw
 
     counts = [16, 64, 256, 1024] if quick else [16, 32, 64, 128, 256, 512, 1024, 2048, 4096]
@@ -212,7 +212,7 @@ def convergence_figure(path, quick):
 
 def pareto(path, quick):
     from .plots import pareto_figure
-    from .table import error_table
+    from ..table import error_table
 
     result = error_table("checker-front", ["uniform", "jittered", "multijitter", "sobol"],
                          [1, 4, 16] if quick else [1, 4, 16, 64, 256], 4 if quick else 16, seed=0)
@@ -221,7 +221,7 @@ def pareto(path, quick):
 
 def variance(path, quick):
     from .plots import variance_figure
-    from .variance import adaptive_blur, variance_map
+    from ..variance import adaptive_blur, variance_map
 
     mean, var = variance_map("rect-defocus", "jittered", 16, 8 if quick else 32, rng=0)
     variance_figure(mean, var, adaptive_blur(mean, var),
@@ -269,8 +269,8 @@ FIGURES = {
 
 def make_figures(out_dir, *, quick=False, only=None, progress=None):
     """Write the chosen figures as ``out_dir/NAME.png`` and an index ``out_dir/index.md``."""
-    from ._io import atomic_open
-    from .progress import Progress
+    from .._io import atomic_open
+    from .._progress import progress_bar
 
     if not os.path.isdir(out_dir):
         os.makedirs(out_dir)
@@ -278,11 +278,11 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None):
     for name in names:
         if name not in FIGURES:
             raise ValueError(f"unknown figure {name!r}; valid names: {', '.join(FIGURES)}")
-    bar = Progress(len(names), progress, label="samplab figures")
+    bar = progress_bar(len(names), progress, label="samplab figures")
     try:
         for name in names:
             FIGURES[name][0](os.path.join(out_dir, f"{name}.png"), quick)
-            bar.step()
+            bar.update()
     finally:
         bar.close()
     flag = " --quick" if quick else ""

@@ -1,0 +1,23 @@
+"""``samplab figures``: every lecture figure as PNG, with an index."""
+
+from __future__ import annotations
+
+from ._options import add_progress, names
+
+
+def add_commands(commands):
+    fig = commands.add_parser("figures", help="write every lecture figure as PNG, with an index")
+    fig.add_argument("-o", "--output", required=True, help="folder (created if missing)")
+    fig.add_argument("--quick", action="store_true", help="small sizes: all figures in under 60 s")
+    fig.add_argument("--only", default=None, help="comma-separated figure names")
+    add_progress(fig)
+    fig.set_defaults(run=run_figures)
+
+
+def run_figures(args):
+    from ..figures import make_figures
+
+    written = make_figures(args.output, quick=args.quick, only=names(args.only),
+                           progress=args.progress)
+    print(f"wrote {len(written)} figures and index.md to {args.output}")
+    return 0

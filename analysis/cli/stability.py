@@ -1,0 +1,24 @@
+"""``samplab stability``: every known failure mode, measured."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from ._options import names
+
+
+def add_commands(commands):
+    stab = commands.add_parser("stability", help="every known failure mode, measured")
+    stab.add_argument("--format", choices=("markdown", "json"), default="markdown")
+    stab.add_argument("--quick", action="store_true", help="fewer trials")
+    stab.add_argument("--only", default=None, help="comma-separated check names")
+    stab.set_defaults(run=run_stability)
+
+
+def run_stability(args):
+    from ..studies.stability import stability_report, to_markdown
+
+    rows = stability_report(quick=args.quick, only=names(args.only))
+    sys.stdout.write(json.dumps(rows, indent=1) + "\n" if args.format == "json" else to_markdown(rows))
+    return 0
