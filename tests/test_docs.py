@@ -13,6 +13,12 @@ def test_tutorial_sampler_snippet_runs(capsys):
     assert code
     try:
         exec(compile(code[0], "tutorial.md", "exec"), {})
+        # its compiled form rebuilds its samples: both engines render the same image
+        import numpy as np
+        from raytrace import render
+        a = render("rect-defocus", "rotated-grid", 16, rng=1, engine="numba")
+        b = render("rect-defocus", "rotated-grid", 16, rng=1, engine="numpy")
+        assert np.max(np.abs(a - b)) <= 1e-12
     finally:
         if "rotated-grid" in samplers.names():
             samplers.unregister("rotated-grid")
