@@ -40,7 +40,13 @@ def _g(value, digits=3):
 def to_markdown(result) -> str:
     ref = result["reference"]
     args = result["arguments"]
-    exact = "exact" if ref["exact"] else f"bounded by {ref['bound']:.2g} ({ref['method']})"
+    if ref["exact"]:
+        exact = "exact"
+    elif ref.get("confidence") is None:
+        exact = f"bounded by {ref['bound']:.2g} ({ref['method']})"
+    else:
+        exact = (f"bounded by {ref['bound']:.2g} at {ref['confidence']:.1%} confidence per pixel "
+                 f"({ref['method']}, statistical)")
     lines = [f"Scene {result['scene']}: reference {exact}; {args['trials']} trials, seed "
              f"{args['seed']}; times are per render, sample generation included.", "",
              "| sampler | spp | strategy | RMSE | ± SE | x uniform | MAE | max err | bias | ± SE "

@@ -224,6 +224,7 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
         "versions": {"samplab": __version__, "numpy": np.__version__, "scipy": scipy.__version__,
                      "python": platform.python_version()},
         "reference": {"exact": reference.exact, "bound": reference.max_bound,
+                      "bound_kind": reference.bound_kind, "confidence": reference.confidence,
                       "method": reference.method},
         "rows": rows,
     }

@@ -103,6 +103,7 @@ def run_reference(args):
     if args.bound:
         with atomic_path(args.bound) as tmp:
             np.save(tmp, ref.bound)
-    print(json.dumps({"exact": ref.exact, "bound": ref.max_bound, "method": ref.method,
+    print(json.dumps({"exact": ref.exact, "bound": ref.max_bound, "bound_kind": ref.bound_kind,
+                      "confidence": ref.confidence, "method": ref.method,
                       "seconds": round(seconds, 4)}))
     return 0

@@ -38,21 +38,23 @@ from ._checkerboard import checkerboard_pinhole
 from ._disk import rectangles_disk
 from ._estimate import estimate
 from ._moving import rectangles_moving
+from ._polygons import MAX_RECTANGLES, rectangles_pinhole
 from ._rectangles import camera_rectangles, rectangles_static
 from ._result import Reference
 
 __all__ = ["Reference", "estimate", "reference"]
 
 
-def reference(scene, *, pair_budget=4_000_000, estimate_spp=256, scrambles=8, rng=0):
+def reference(scene, *, pair_budget=None, estimate_spp=256, scrambles=8, rng=0):
     """The exact (or bounded) reference image of ``scene``; see the module docstring.
 
     Parameters
     ----------
     scene : Scene or str
     pair_budget : int, optional
-        Most (pixel, check) pairs the checkerboard route may clip; the truncation
-        depth D halves until the pairs fit.
+        Most (pixel, check) pairs the pinhole checkerboard route may measure (default
+        10**9 with numba, 4 * 10**6 without); where the horizon is in view, the
+        truncation depths give way until the pairs fit.
     estimate_spp, scrambles : int, optional
         Samples per pixel and independent scrambles of the fallback estimate.
     rng : {None, int, SeedSequence, Generator}, optional
@@ -70,7 +72,9 @@ def reference(scene, *, pair_budget=4_000_000, estimate_spp=256, scrambles=8, rn
     if world.kind == "checkerboard" and camera.pinhole:
         return checkerboard_pinhole(camera, world, pair_budget)
     if world.kind == "rectangles":
-        rects = camera_rectangles(camera, world, scene.camera.shutter)
+        shutter = scene.camera.shutter
+        rects = camera_rectangles(camera, world, shutter)
+        still = not world.moving or shutter[1] == shutter[0]
         if rects is not None:
             moving = any(r["vx"] or r["vy"] for r in rects)
             square = camera.pinhole or scene.camera.aperture == "square"
@@ -80,5 +84,7 @@ def reference(scene, *, pair_budget=4_000_000, estimate_spp=256, scrambles=8, rn
                 image = rectangles_disk(camera, world, rects)
                 return Reference(image, np.zeros(image.shape), True, "exact-rectangles-disk")
             if moving and camera.pinhole:
-                return rectangles_moving(camera, world, rects, scene.camera.shutter)
+                return rectangles_moving(camera, world, rects, shutter)
+        if camera.pinhole and still and len(world.rectangles) <= MAX_RECTANGLES:
+            return rectangles_pinhole(camera, world, shutter[0])
     return estimate(scene, spp=estimate_spp, scrambles=scrambles, rng=rng)

@@ -17,6 +17,10 @@ import numpy as np
 from ..geometry import clip_convex, polygon_area
 from ._result import Reference
 
+TARGET_BOUND = 2e-4          # far-band bound aimed at, in pixel value units
+COMPILED_PAIRS = 10**9       # pixel-check pairs the compiled check sums may take
+NUMPY_PAIRS = 4 * 10**6      # ... and the numpy ones
+
 
 def _film_to_plane(camera, world, film):
     """Film points (..., 2) in metres -> plane coordinates in check units (..., 2)."""
@@ -46,96 +50,211 @@ def _pixel_polygons(camera):
     return corners
 
 
-def checkerboard_pinhole(camera, world, pair_budget):
+def _footprint_cells(camera, world, poly, count, finite):
+    """Each footprint's bounding box in checks: (lo (P, 2), cells (P, 2), pairs (P,))."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ab = _film_to_plane(camera, world, poly)
+    used = (np.arange(poly.shape[1]) < count[:, None])[..., None]
+    lo = np.floor(np.where(used, ab, np.inf).min(axis=1))
+    hi = np.floor(np.where(used, ab, -np.inf).max(axis=1))
+    empty = count < 3
+    lo[empty], hi[empty] = 0, -1
+    if finite:
+        limit = world.half_extent_m / world.check_size_m
+        lo = np.maximum(lo, np.floor(-limit))
+        hi = np.minimum(hi, np.ceil(limit) - 1)
+    cells = np.maximum(hi - lo + 1, 0).astype(np.int64)
+    return lo, cells, cells[:, 0] * cells[:, 1]
+
+
+def _touched_checks(camera, world, poly, count):
+    """About how many checks the footprints touch: area plus perimeter, in checks."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ab = np.nan_to_num(_film_to_plane(camera, world, poly), nan=0.0, posinf=0.0, neginf=0.0)
+    V = poly.shape[1]
+    nxt = np.where(np.arange(V)[None, :] + 1 < count[:, None], np.arange(V)[None, :] + 1, 0)
+    used = (np.arange(V)[None, :] < count[:, None]) & (count[:, None] >= 3)
+    step = np.abs(np.take_along_axis(ab, nxt[..., None], axis=1) - ab).sum(-1)
+    return float(polygon_area(ab, count).sum() + np.where(used, step, 0.0).sum() + len(poly))
+
+
+def _sum_checks_compiled(camera, world, near_poly, near_count):
+    """`_sum_checks` by the compiled row-by-row kernel (`_checks_kernel`)."""
+    from ._checks_kernel import sum_checks_rows
+
+    c = world.check_size_m
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        footprint = _film_to_plane(camera, world, near_poly)
+    relative = world.origin - camera.eye
+    frame = np.array([relative @ camera.u, c * (world.axis @ camera.u), c * (world.second @ camera.u),
+                      relative @ camera.v, c * (world.axis @ camera.v), c * (world.second @ camera.v),
+                      -(relative @ camera.w), -c * (world.axis @ camera.w),
+                      -c * (world.second @ camera.w)])
+    k = relative @ world.normal
+    jacobian = camera.film_distance_m**2 * abs(k) * c * c
+    value_sum, area_sum = np.zeros(len(near_poly)), np.zeros(len(near_poly))
+    count = np.where(np.isfinite(footprint).all(axis=(1, 2)), near_count, 0)
+    sum_checks_rows(np.ascontiguousarray(np.nan_to_num(footprint)), count.astype(np.int64), frame,
+                    camera.film_distance_m, jacobian, float(world.values[0]), float(world.values[1]),
+                    world.half_extent_m / c, value_sum, area_sum)
+    return value_sum, area_sum
+
+
+def _far_band_bound(camera, world, hit_poly, hit_count, film_normal, film_offset, h, k):
+    """Bound on |film integral of s(alpha) s(beta)| over each pixel's far band 0 < g < h.
+
+    On the plane (check coordinates alpha, beta) the film area element is
+    w = d1^2 |k| c^2 / z^3 with z the depth, affine on the plane. On every line of
+    constant beta the band's section is one interval [a, b] (the band is convex) along
+    which w is monotone, so integrating by parts with the bounded antiderivative of the
+    square wave gives |int_a^b s(alpha) w dalpha| <= max(w(a), w(b)) <= w(a) + w(b).
+    Integrated over beta, the bound is the line integral of w |dbeta| along the band's
+    boundary, in closed form per edge: |dbeta| (z0 + z1) / (2 z0^2 z1^2) times the
+    constant; alpha and beta exchanged gives a second bound, and the smaller holds. The
+    sliver 0 < g < eps next to the horizon (where the plane coordinates would be
+    infinite) is bounded by its film area. Unlike |v0 - v1| / 2 times the band's area,
+    this falls like 1 / D^2 with the truncation depth D: the many checks of the far
+    band average out.
+    """
+    d1, c = camera.film_distance_m, world.check_size_m
+    h = np.broadcast_to(h, (len(hit_poly),))
+    band, band_count = clip_convex(hit_poly, hit_count, -film_normal, -(film_offset - h))
+    eps = h * 1e-9
+    inner, inner_count = clip_convex(band, band_count, film_normal, film_offset - eps)
+    sliver = np.maximum(polygon_area(band, band_count) - polygon_area(inner, inner_count), 0.0)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ab = _film_to_plane(camera, world, inner)
+    g = -(inner @ film_normal - film_offset)                   # (P, V): g >= eps inside
+    V = inner.shape[1]
+    used = np.arange(V)[None, :] < inner_count[:, None]
+    nxt = np.where(np.arange(V)[None, :] + 1 < inner_count[:, None], np.arange(V)[None, :] + 1, 0)
+    z0 = abs(k) * d1 / np.where(used, np.maximum(g, eps[:, None]), 1.0)
+    z1 = np.take_along_axis(z0, nxt, axis=1)
+    step = np.abs(np.take_along_axis(ab, nxt[..., None], axis=1) - ab)     # (P, V, 2)
+    weight = (z0 + z1) / (2.0 * z0 * z0 * z1 * z1)
+    weight = np.where(used & (inner_count[:, None] >= 3), weight, 0.0)
+    along = np.nan_to_num((weight[..., None] * step).sum(axis=1), nan=np.inf)  # (P, 2)
+    line = d1 * d1 * abs(k) * c * c * along.min(axis=1)
+    return line * (1.0 + 1e-9) + sliver
+
+
+def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND):
+    """The pinhole checkerboard reference; see the module docstring.
+
+    A finite board is exact: its farthest corner bounds the depth of everything it can
+    show, and beyond that depth there is only background. On an infinite board, a pixel
+    whose footprint stays nearer than the horizon is exact; a pixel that reaches the
+    horizon is exact to its own truncation depth D, chosen so that the far band's bound
+    (`_far_band_bound`, given the mean check value) meets ``target`` unless the
+    pixel-check pairs would exceed ``pair_budget`` (default: 10**9 for the compiled
+    check sums, 4 * 10**6 for the numpy ones when numba is missing).
+    """
+    from samplers.kernels import available
+
+    compiled = available()
+    if pair_budget is None:
+        pair_budget = COMPILED_PAIRS if compiled else NUMPY_PAIRS
     n, d1 = world.normal, camera.film_distance_m
     k = (world.origin - camera.eye) @ n
     shape = (camera.rows, camera.columns)
+    background = np.full(shape, float(world.background))
     if abs(k) < 1e-15:               # the eye lies in the plane: rays graze it, measure 0
-        return Reference(np.full(shape, world.background), np.zeros(shape), True, "exact-checkerboard")
+        return Reference(background, np.zeros(shape), True, "exact-checkerboard")
     sigma = math.copysign(1.0, k)
     # g(f) = sigma n . D(f) > 0 on the film where rays hit the plane; depth = |k| d1 / g.
     film_normal = -sigma * np.array([n @ camera.u, n @ camera.v])
     film_offset = -sigma * d1 * (n @ camera.w)
     pixels = _pixel_polygons(camera)
     P = len(pixels)
-    count4 = np.full(P, 4)
     area_pixel = camera.pixel_m[0] * camera.pixel_m[1]
-    hit_poly, hit_count = clip_convex(pixels, count4, film_normal, film_offset)
+    hit_poly, hit_count = clip_convex(pixels, np.full(P, 4), film_normal, film_offset)
     area_hit = polygon_area(hit_poly, hit_count)
+    g_corner = -(hit_poly @ film_normal - film_offset)
+    used = np.arange(hit_poly.shape[1])[None, :] < hit_count[:, None]
+    g_min = np.where(used, g_corner, np.inf).min(axis=1)       # inf: the pixel misses the plane
 
     finite = math.isfinite(world.half_extent_m)
+    far = np.zeros(P, dtype=bool)
     if finite:
         e = world.half_extent_m
         corners = np.array([world.origin + sa * e * world.axis + sb * e * world.second
                             for sa in (-1, 1) for sb in (-1, 1)])
-        depth_max = max(float(-((corners - camera.eye) @ camera.w).max()), 0.0)
+        # depth is affine on the plane: the farthest corner bounds every board point's
+        depth_max = float(-((corners - camera.eye) @ camera.w).min())
+        if depth_max <= 0:           # the whole board is behind the camera
+            return Reference(background, np.zeros(shape), True, "exact-checkerboard")
+        h = np.full(P, abs(k) * d1 / (depth_max * (1.0 + 1e-9)))
     else:
-        window = pixels[[0, camera.columns - 1, P - camera.columns, P - 1]].reshape(-1, 2)
-        g = sigma * (window @ (np.array([n @ camera.u, n @ camera.v]))) - sigma * d1 * (n @ camera.w)
-        depth_max = float(abs(k) * d1 / g.min()) if np.all(g > 0) else math.inf
-    if math.isinf(depth_max):       # the horizon is in view: truncate at a depth D
-        depth_max = 2.0**20 * world.check_size_m        # then halve until the pairs fit
-    depth_max *= 1.0 + 1e-9
-    while True:
-        h = abs(k) * d1 / depth_max
-        near_poly, near_count = clip_convex(hit_poly, hit_count, film_normal, film_offset - h)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            ab = _film_to_plane(camera, world, near_poly)
-        used = (np.arange(near_poly.shape[1]) < near_count[:, None])[..., None]
-        lo = np.floor(np.where(used, ab, np.inf).min(axis=1))
-        hi = np.floor(np.where(used, ab, -np.inf).max(axis=1))
-        empty = near_count < 3
-        lo[empty], hi[empty] = 0, -1
-        if finite:
-            limit = world.half_extent_m / world.check_size_m
-            lo = np.maximum(lo, np.floor(-limit))
-            hi = np.minimum(hi, np.ceil(limit) - 1)
-        cells = np.maximum(hi - lo + 1, 0).astype(np.int64)
-        pairs = cells[:, 0] * cells[:, 1]
-        if pairs.sum() <= pair_budget or finite:
-            break
-        depth_max /= 2.0
+        # exact to its deepest point where that is shallow enough; otherwise (and where
+        # the footprint reaches the horizon) truncated at a depth of its own
+        deepest = np.where(np.isfinite(g_min), g_min / (1.0 + 1e-9), 0.0)
+        h = deepest.copy()
+        scale = abs(k) * d1 / world.check_size_m            # g at the depth of one check
+        deep = (hit_count >= 3) & (g_min < scale / 4.0)
+        if deep.any():
+            h[deep] = _horizon_depths(camera, world, hit_poly[deep], hit_count[deep], film_normal,
+                                      film_offset, k, spread_target(world, target) * area_pixel,
+                                      pair_budget, deepest[deep], compiled)
+        far = h > deepest
+    near_poly, near_count = clip_convex(hit_poly, hit_count, film_normal, film_offset - h)
     area_near = polygon_area(near_poly, near_count)
-    weighted = _sum_checks(camera, world, near_poly, near_count, lo, cells, pairs)
-    covered_value, covered_area = weighted
-    mean_value = 0.5 * (world.values[0] + world.values[1])
+    if compiled:
+        covered_value, covered_area = _sum_checks_compiled(camera, world, near_poly, near_count)
+    else:
+        lo, cells, pairs = _footprint_cells(camera, world, near_poly, near_count, finite)
+        covered_value, covered_area = _sum_checks(camera, world, near_poly, near_count, lo, cells, pairs)
     area_far = np.maximum(area_hit - area_near, 0.0)
+    # beyond the truncation depth: a finite board shows background, an infinite one is
+    # given its mean check value and the far band's bound
+    far_value = world.background if finite else 0.5 * (world.values[0] + world.values[1])
     total = (covered_value + world.background * (area_near - covered_area)
-             + mean_value * area_far + world.background * (area_pixel - area_hit))
+             + far_value * area_far + world.background * (area_pixel - area_hit))
     image = (total / area_pixel).reshape(shape)
-    spread = 0.5 * abs(world.values[0] - world.values[1])
-    far_error = np.minimum(area_far, _aligned_far_bound(camera, world, pixels, k, sigma, h))
-    bound = (spread * far_error / area_pixel).reshape(shape)
-    bound = np.where(bound > 1e-12, bound + 1e-12, 0.0)
+    bound = np.zeros(P)
+    if far.any():
+        spread = 0.5 * abs(world.values[0] - world.values[1])
+        far_error = _far_band_bound(camera, world, hit_poly[far], hit_count[far], film_normal,
+                                    film_offset, h[far], k)
+        bound[far] = spread * np.minimum(far_error, area_far[far]) / area_pixel
+        bound = np.where(bound > 0, bound + 1e-12, 0.0)
+    bound = bound.reshape(shape)
     return Reference(image, bound, bool(np.all(bound == 0)), "exact-checkerboard")
 
 
-def _aligned_far_bound(camera, world, pixels, k, sigma, g_far):
-    """Bound on |integral of s(alpha) s(beta)| over each pixel's far band (0 < g < g_far).
+def spread_target(world, target):
+    """The far band's bound (film area of |s s|) that gives a pixel error of ``target``."""
+    spread = 0.5 * abs(world.values[0] - world.values[1])
+    return math.inf if spread == 0 else target / spread
 
-    When one check axis is horizontal in the plane (perpendicular to the view
-    direction, as on a ground plane seen by an unrolled camera), the film lines of
-    constant depth run along it: on each such line beta is constant and alpha is
-    affine in the film coordinate xi with slope |k| c / (g s), so the integral of the
-    +-1 square wave s(alpha) along the line is at most g s / (|k| c) in magnitude.
-    Integrating over g (film distance dg / |gamma|) gives
-    s (G2^2 - G1^2) / (2 |k| c |gamma|) for the band's g-range [G1, G2] in the pixel.
-    Otherwise returns infinity (the caller keeps the band's area as the bound).
-    """
-    n = world.normal
-    across = np.cross(n, camera.w)
-    if np.linalg.norm(across) < 1e-12:
-        return np.full(len(pixels), np.inf)
-    across /= np.linalg.norm(across)
-    c_a, c_b = abs(across @ world.axis), abs(across @ world.second)
-    if min(c_a, c_b) > 1e-9:
-        return np.full(len(pixels), np.inf)
-    c = max(c_a, c_b)
-    gamma = sigma * np.array([n @ camera.u, n @ camera.v])
-    g = pixels @ gamma - sigma * camera.film_distance_m * (n @ camera.w)     # (P, 4) corners
-    g1 = np.clip(g.min(axis=1), 0.0, g_far)
-    g2 = np.clip(g.max(axis=1), 0.0, g_far)
-    return world.check_size_m * (g2**2 - g1**2) / (2.0 * abs(k) * c * np.linalg.norm(gamma))
+
+def _horizon_depths(camera, world, hit_poly, hit_count, film_normal, film_offset, k, wanted,
+                    pair_budget, deepest, compiled):
+    """Per deep pixel, the band offset h = |k| d1 / D of its truncation depth D: the
+    largest h (shallowest D) on a ladder of depths whose far-band bound is below
+    ``wanted``, or ``deepest`` (no truncation) where that is larger; then, while the
+    pixel-check pairs exceed ``pair_budget``, no deeper than a common cap that rises
+    step by step (the deepest truncations give way first)."""
+    d1, c = camera.film_distance_m, world.check_size_m
+    scale = abs(k) * d1 / c                         # h of the depth of one check size
+    ladder = scale / 2.0 ** np.arange(2, 48, 0.5)   # D from 4 checks to 2**47 checks
+    # binary search per pixel for the first rung that meets ``wanted`` (the bound falls
+    # with depth); a pixel no rung satisfies takes the deepest
+    low, high = np.zeros(len(hit_poly), dtype=np.int64), np.full(len(hit_poly), len(ladder) - 1)
+    while np.any(low < high):
+        middle = (low + high) // 2
+        meets = _far_band_bound(camera, world, hit_poly, hit_count, film_normal, film_offset,
+                                np.maximum(ladder[middle], deepest), k) <= wanted
+        high = np.where(meets, middle, high)
+        low = np.where(meets, low, np.minimum(middle + 1, high))
+    first = high
+    for cap in range(int(first.max()), -1, -1):
+        h = np.maximum(ladder[np.minimum(first, cap)], deepest)
+        poly, count = clip_convex(hit_poly, hit_count, film_normal, film_offset - h)
+        pairs = (_touched_checks(camera, world, poly, count) if compiled
+                 else _footprint_cells(camera, world, poly, count, False)[2].sum())
+        if pairs <= pair_budget:
+            break
+    return h
 
 
 def _sum_checks(camera, world, near_poly, near_count, lo, cells, pairs, chunk=1 << 19):

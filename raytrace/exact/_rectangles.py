@@ -34,7 +34,7 @@ def camera_rectangles(camera, world, shutter):
         if abs(r.half_u @ camera.w) > 1e-12 * np.linalg.norm(r.half_u) or \
                 abs(r.half_v @ camera.w) > 1e-12 * np.linalg.norm(r.half_v):
             return None
-        if abs(r.velocity @ camera.w) > 0:
+        if abs(r.velocity @ camera.w) > 1e-12 * np.linalg.norm(r.velocity):
             return None                       # moving in depth: the image scales as 1/z
         # position at the shutter's opening time; velocity in camera coordinates
         q = r.center + shutter[0] * r.velocity - camera.eye
