@@ -53,7 +53,7 @@ def test_horizon_rows_carry_a_bound_and_the_rest_is_exact():
     assert not ref.exact
     rows_with_bound = np.flatnonzero(ref.bound.max(axis=1) > 0)
     assert len(rows_with_bound) >= 1 and np.all(ref.bound[rows_with_bound.max() + 1:] == 0)
-    assert ref.bound.max() <= 0.5            # never worse than half the check contrast
+    assert ref.bound.max() <= 1e-3
 
 
 def one_check_board_and_its_rectangle(**camera):
@@ -112,3 +112,40 @@ def test_depth_motion_and_tilted_rectangles_fall_back_to_a_bounded_estimate():
     data["world"]["rectangles"][0]["velocity"] = [0.2, 0.0, 0.3]
     ref = reference(scene_from_dict(data), estimate_spp=64, scrambles=4)
     assert ref.method == "sobol-estimate" and not ref.exact and ref.max_bound > 0
+
+
+@pytest.mark.parametrize("name, extent", [("checker-tilted", None), ("checker-front", 0.7),
+                                          ("checker-pinhole", None), ("checker-pinhole", 3.0),
+                                          ("nonsquare", None)])
+def test_compiled_check_sums_equal_the_numpy_reference(name, extent):
+    """The row-by-row kernel (`_checks_kernel`) against `_sum_checks`, which clips every
+    check of the footprint's bounding box."""
+    from raytrace.camera import ThinLensCamera
+    from raytrace.exact._checkerboard import checkerboard_pinhole
+
+    data = data_of(name)
+    data["camera"].update({"resolution": [12, 8]})
+    data["camera"].pop("f_number", None)
+    data["camera"].pop("aperture_radius_mm", None)
+    if extent is not None:
+        data["world"]["half_extent_m"] = extent
+    scene = scene_from_dict(data)
+    camera = ThinLensCamera(scene.camera)
+    budget = 300_000
+    a = checkerboard_pinhole(camera, scene.world, budget, compiled=True)
+    b = checkerboard_pinhole(camera, scene.world, budget, compiled=False)
+    exact = (a.bound == 0) & (b.bound == 0)
+    assert exact.sum() >= 0.75 * exact.size
+    assert np.max(np.abs(a.image - b.image)[exact]) <= 1e-12
+    # at the horizon the two budgets may truncate at different depths: both hold
+    assert np.all(np.abs(a.image - b.image) <= a.bound + b.bound + 1e-12)
+
+
+@pytest.mark.parametrize("resolution", [(48, 32), (384, 256), (96, 160)])
+def test_the_horizon_bound_stays_small_at_any_resolution(resolution):
+    """Issue 14: the horizon band's bound was 0.0043 at 48 x 32, 0.135 at 256 x 256 and
+    0.445 at 384 x 256 (a fixed pair budget); per-pixel truncation keeps it under 1e-3."""
+    ref = reference(tiny("checker-pinhole", *resolution))
+    assert 0 < ref.max_bound <= 1e-3 and ref.confidence is None
+    rows = np.flatnonzero(ref.bound.max(axis=1) > 0)
+    assert len(rows) <= 3                          # only the rows at the horizon

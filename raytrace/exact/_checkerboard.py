@@ -11,6 +11,7 @@ background, exactly.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -22,20 +23,69 @@ COMPILED_PAIRS = 10**9       # pixel-check pairs the compiled check sums may tak
 NUMPY_PAIRS = 4 * 10**6      # ... and the numpy ones
 
 
-def _film_to_plane(camera, world, film):
+@dataclass(frozen=True)
+class Board:
+    """The checkerboard in plane coordinates (alpha, beta, in checks) measured from the
+    eye's foot on the plane, so that coordinates near the eye stay small and precise (a
+    plane passing 1e-16 m from the eye keeps its digits). Check (i, j) covers
+    [i - lattice[0], i + 1 - lattice[0]] x [j - lattice[1], j + 1 - lattice[1]], its
+    value ``values[(i + j) % 2]`` (swapped from the world's when the lattice moved by an
+    odd count); ``k`` = (origin - eye) . normal; ``limits`` the board's edges (alpha
+    min, alpha max, beta min, beta max; infinite for an infinite board)."""
+
+    normal: np.ndarray
+    axis: np.ndarray
+    second: np.ndarray
+    check_size_m: float
+    values: tuple
+    background: float
+    k: float
+    lattice: tuple
+    limits: tuple
+
+    @property
+    def finite(self):
+        return math.isfinite(self.limits[1])
+
+
+def local_board(camera, world):
+    """The `Board` of ``world`` seen from ``camera``."""
+    c = world.check_size_m
+    relative = camera.eye - world.origin
+    alpha, beta = relative @ world.axis / c, relative @ world.second / c
+    shift_a, shift_b = float(np.round(alpha)), float(np.round(beta))
+    values = tuple(world.values) if (shift_a + shift_b) % 2 == 0 else tuple(world.values[::-1])
+    half = world.half_extent_m / c
+    return Board(world.normal, world.axis, world.second, c, values, world.background,
+                 float(-(relative @ world.normal)), (alpha - shift_a, beta - shift_b),
+                 (-half - alpha, half - alpha, -half - beta, half - beta))
+
+
+def _film_to_plane(camera, board, film):
     """Film points (..., 2) in metres -> plane coordinates in check units (..., 2)."""
     d = film[..., :1] * camera.u + film[..., 1:2] * camera.v - camera.film_distance_m * camera.w
-    t = ((world.origin - camera.eye) @ world.normal) / (d @ world.normal)
-    rel = camera.eye + t[..., None] * d - world.origin
-    return np.stack([rel @ world.axis, rel @ world.second], axis=-1) / world.check_size_m
+    t = board.k / (d @ board.normal) / board.check_size_m
+    return np.stack([t * (d @ board.axis), t * (d @ board.second)], axis=-1)
 
 
-def _plane_to_film(camera, world, ab):
+def _eye_frame(camera, board):
+    """The affine maps of plane coordinates (alpha, beta) to the camera-space components
+    (u, v, depth) of the point relative to the eye: three coefficients each."""
+    c = board.check_size_m
+    rows = []
+    for direction, sign in ((camera.u, 1.0), (camera.v, 1.0), (camera.w, -1.0)):
+        a, b = sign * c * (board.axis @ direction), sign * c * (board.second @ direction)
+        rows += [sign * board.k * (board.normal @ direction), a, b]
+    return np.array(rows)
+
+
+def _plane_to_film(camera, board, ab):
     """Plane coordinates (check units) -> film points in metres."""
-    p = world.origin + world.check_size_m * (ab[..., :1] * world.axis + ab[..., 1:2] * world.second)
-    q = p - camera.eye
-    depth = -(q @ camera.w)
-    return camera.film_distance_m * np.stack([q @ camera.u, q @ camera.v], axis=-1) / depth[..., None]
+    f = _eye_frame(camera, board)
+    a, b = ab[..., 0], ab[..., 1]
+    depth = f[6] + f[7] * a + f[8] * b
+    return camera.film_distance_m * np.stack([f[0] + f[1] * a + f[2] * b,
+                                              f[3] + f[4] * a + f[5] * b], axis=-1) / depth[..., None]
 
 
 def _pixel_polygons(camera):
@@ -55,14 +105,15 @@ def _footprint_cells(camera, world, poly, count, finite):
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         ab = _film_to_plane(camera, world, poly)
     used = (np.arange(poly.shape[1]) < count[:, None])[..., None]
-    lo = np.floor(np.where(used, ab, np.inf).min(axis=1))
-    hi = np.floor(np.where(used, ab, -np.inf).max(axis=1))
+    lattice = np.array(world.lattice)
+    lo = np.floor(np.where(used, ab, np.inf).min(axis=1) + lattice)
+    hi = np.floor(np.where(used, ab, -np.inf).max(axis=1) + lattice)
     empty = count < 3
     lo[empty], hi[empty] = 0, -1
     if finite:
-        limit = world.half_extent_m / world.check_size_m
-        lo = np.maximum(lo, np.floor(-limit))
-        hi = np.minimum(hi, np.ceil(limit) - 1)
+        amin, amax, bmin, bmax = world.limits
+        lo = np.maximum(lo, np.floor(np.array([amin, bmin]) + lattice))
+        hi = np.minimum(hi, np.ceil(np.array([amax, bmax]) + lattice) - 1)
     cells = np.maximum(hi - lo + 1, 0).astype(np.int64)
     return lo, cells, cells[:, 0] * cells[:, 1]
 
@@ -85,18 +136,14 @@ def _sum_checks_compiled(camera, world, near_poly, near_count):
     c = world.check_size_m
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         footprint = _film_to_plane(camera, world, near_poly)
-    relative = world.origin - camera.eye
-    frame = np.array([relative @ camera.u, c * (world.axis @ camera.u), c * (world.second @ camera.u),
-                      relative @ camera.v, c * (world.axis @ camera.v), c * (world.second @ camera.v),
-                      -(relative @ camera.w), -c * (world.axis @ camera.w),
-                      -c * (world.second @ camera.w)])
-    k = relative @ world.normal
-    jacobian = camera.film_distance_m**2 * abs(k) * c * c
+    frame = _eye_frame(camera, world)
+    jacobian = camera.film_distance_m**2 * abs(world.k) * c * c
     value_sum, area_sum = np.zeros(len(near_poly)), np.zeros(len(near_poly))
     count = np.where(np.isfinite(footprint).all(axis=(1, 2)), near_count, 0)
     sum_checks_rows(np.ascontiguousarray(np.nan_to_num(footprint)), count.astype(np.int64), frame,
                     camera.film_distance_m, jacobian, float(world.values[0]), float(world.values[1]),
-                    world.half_extent_m / c, value_sum, area_sum)
+                    np.array(world.limits, dtype=np.float64), np.array(world.lattice, dtype=np.float64),
+                    value_sum, area_sum)
     return value_sum, area_sum
 
 
@@ -138,7 +185,7 @@ def _far_band_bound(camera, world, hit_poly, hit_count, film_normal, film_offset
     return line * (1.0 + 1e-9) + sliver
 
 
-def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND):
+def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND, compiled=None):
     """The pinhole checkerboard reference; see the module docstring.
 
     A finite board is exact: its farthest corner bounds the depth of everything it can
@@ -147,18 +194,21 @@ def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND):
     horizon is exact to its own truncation depth D, chosen so that the far band's bound
     (`_far_band_bound`, given the mean check value) meets ``target`` unless the
     pixel-check pairs would exceed ``pair_budget`` (default: 10**9 for the compiled
-    check sums, 4 * 10**6 for the numpy ones when numba is missing).
+    check sums, 4 * 10**6 for the numpy ones). ``compiled`` picks the check sums:
+    numba's row-by-row kernel (default, where numba is installed) or the numpy
+    reference `_sum_checks`.
     """
     from samplers.kernels import available
 
-    compiled = available()
+    compiled = available() if compiled is None else bool(compiled)
     if pair_budget is None:
         pair_budget = COMPILED_PAIRS if compiled else NUMPY_PAIRS
+    board = local_board(camera, world)
     n, d1 = world.normal, camera.film_distance_m
-    k = (world.origin - camera.eye) @ n
+    k = board.k
     shape = (camera.rows, camera.columns)
     background = np.full(shape, float(world.background))
-    if abs(k) < 1e-15:               # the eye lies in the plane: rays graze it, measure 0
+    if k == 0.0:                     # the eye lies in the plane: rays graze it, measure 0
         return Reference(background, np.zeros(shape), True, "exact-checkerboard")
     sigma = math.copysign(1.0, k)
     # g(f) = sigma n . D(f) > 0 on the film where rays hit the plane; depth = |k| d1 / g.
@@ -192,17 +242,17 @@ def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND):
         scale = abs(k) * d1 / world.check_size_m            # g at the depth of one check
         deep = (hit_count >= 3) & (g_min < scale / 4.0)
         if deep.any():
-            h[deep] = _horizon_depths(camera, world, hit_poly[deep], hit_count[deep], film_normal,
+            h[deep] = _horizon_depths(camera, board, hit_poly[deep], hit_count[deep], film_normal,
                                       film_offset, k, spread_target(world, target) * area_pixel,
                                       pair_budget, deepest[deep], compiled)
         far = h > deepest
     near_poly, near_count = clip_convex(hit_poly, hit_count, film_normal, film_offset - h)
     area_near = polygon_area(near_poly, near_count)
     if compiled:
-        covered_value, covered_area = _sum_checks_compiled(camera, world, near_poly, near_count)
+        covered_value, covered_area = _sum_checks_compiled(camera, board, near_poly, near_count)
     else:
-        lo, cells, pairs = _footprint_cells(camera, world, near_poly, near_count, finite)
-        covered_value, covered_area = _sum_checks(camera, world, near_poly, near_count, lo, cells, pairs)
+        lo, cells, pairs = _footprint_cells(camera, board, near_poly, near_count, finite)
+        covered_value, covered_area = _sum_checks(camera, board, near_poly, near_count, lo, cells, pairs)
     area_far = np.maximum(area_hit - area_near, 0.0)
     # beyond the truncation depth: a finite board shows background, an infinite one is
     # given its mean check value and the far band's bound
@@ -213,7 +263,7 @@ def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND):
     bound = np.zeros(P)
     if far.any():
         spread = 0.5 * abs(world.values[0] - world.values[1])
-        far_error = _far_band_bound(camera, world, hit_poly[far], hit_count[far], film_normal,
+        far_error = _far_band_bound(camera, board, hit_poly[far], hit_count[far], film_normal,
                                     film_offset, h[far], k)
         bound[far] = spread * np.minimum(far_error, area_far[far]) / area_pixel
         bound = np.where(bound > 0, bound + 1e-12, 0.0)
@@ -268,7 +318,7 @@ def _sum_checks(camera, world, near_poly, near_count, lo, cells, pairs, chunk=1 
     value_sum, area_sum = np.zeros(P), np.zeros(P)
     owner_all = np.repeat(np.arange(P), pairs)
     local_all = np.arange(len(owner_all)) - np.repeat(np.cumsum(pairs) - pairs, pairs)
-    limit = world.half_extent_m / world.check_size_m
+    amin, amax, bmin, bmax = world.limits
     with np.errstate(divide="ignore", invalid="ignore"):
         footprint = _film_to_plane(camera, world, near_poly)                # (P, V, 2)
     # Edge k runs from vertex k to the next; a point z is inside when
@@ -286,8 +336,10 @@ def _sum_checks(camera, world, near_poly, near_count, lo, cells, pairs, chunk=1 
         local = local_all[start:start + chunk]
         i = lo[owner, 0] + local // cells[owner, 1]
         j = lo[owner, 1] + local % cells[owner, 1]
-        a0, a1 = np.maximum(i, -limit), np.minimum(i + 1, limit)
-        b0, b1 = np.maximum(j, -limit), np.minimum(j + 1, limit)
+        a0 = np.maximum(i - world.lattice[0], amin)
+        a1 = np.minimum(i + 1 - world.lattice[0], amax)
+        b0 = np.maximum(j - world.lattice[1], bmin)
+        b1 = np.minimum(j + 1 - world.lattice[1], bmax)
         corners = np.stack([np.stack([a0, b0], -1), np.stack([a1, b0], -1),
                             np.stack([a1, b1], -1), np.stack([a0, b1], -1)], axis=1)   # (C, 4, 2)
         # The side function is affine in alpha and in beta, so its extremes over the

@@ -71,62 +71,67 @@ def _film_area(xs, ys, count, frame, d1):
 
 
 @jit
-def sum_checks_rows(polys, counts, frame, d1, jacobian, v0, v1, limit, value_sum, area_sum):
+def sum_checks_rows(polys, counts, frame, d1, jacobian, v0, v1, limits, lattice, value_sum,
+                    area_sum):
     """Per footprint p: value x film area summed over its checks, and the film area.
 
     ``polys`` (P, V, 2) are the footprints in check coordinates, ``frame`` the affine
     maps of (alpha, beta) to the camera-space point's u, v and depth components (three
     coefficients each), ``jacobian`` = d1^2 |k| c^2, so that a check's film area is
-    jacobian times the integral of depth^-3 over it; ``limit`` the half-size of a
-    finite board in checks (inf for an infinite one).
+    jacobian times the integral of depth^-3 over it; ``limits`` the board's edges in
+    checks (alpha min, alpha max, beta min, beta max; infinite for an infinite board);
+    check (i, j) covers [i - lattice[0], i + 1 - lattice[0]] x [j - lattice[1], ...].
     """
     xs, ys = np.empty(_SLOTS), np.empty(_SLOTS)
     tx, ty = np.empty(_SLOTS), np.empty(_SLOTS)
     sx, sy = np.empty(_SLOTS), np.empty(_SLOTS)
     cx, cy = np.empty(_SLOTS), np.empty(_SLOTS)
     z0, za, zb = frame[6], frame[7], frame[8]
+    xo, yo = lattice[0], lattice[1]
     for p in range(polys.shape[0]):
         n = counts[p]
         if n < 3:
             continue
         for v in range(n):
             xs[v], ys[v] = polys[p, v, 0], polys[p, v, 1]
-        if limit < math.inf:                                  # the board's edges
-            n = _clip(xs, ys, n, 1.0, 0.0, limit, tx, ty)
-            n = _clip(tx, ty, n, -1.0, 0.0, limit, xs, ys)
-            n = _clip(xs, ys, n, 0.0, 1.0, limit, tx, ty)
-            n = _clip(tx, ty, n, 0.0, -1.0, limit, xs, ys)
+        if limits[1] < math.inf:                              # the board's edges
+            n = _clip(xs, ys, n, 1.0, 0.0, limits[1], tx, ty)
+            n = _clip(tx, ty, n, -1.0, 0.0, -limits[0], xs, ys)
+            n = _clip(xs, ys, n, 0.0, 1.0, limits[3], tx, ty)
+            n = _clip(tx, ty, n, 0.0, -1.0, -limits[2], xs, ys)
             if n < 3:
                 continue
         bmin, bmax = math.inf, -math.inf
         for v in range(n):
             bmin, bmax = min(bmin, ys[v]), max(bmax, ys[v])
         values, areas = 0.0, 0.0
-        for j in range(int(math.floor(bmin)), int(math.floor(bmax)) + 1):
-            m = _clip(xs, ys, n, 0.0, 1.0, j + 1.0, tx, ty)
-            m = _clip(tx, ty, m, 0.0, -1.0, -float(j), sx, sy)
+        for j in range(int(math.floor(bmin + yo)), int(math.floor(bmax + yo)) + 1):
+            y0, y1 = j - yo, j + 1.0 - yo
+            m = _clip(xs, ys, n, 0.0, 1.0, y1, tx, ty)
+            m = _clip(tx, ty, m, 0.0, -1.0, -y0, sx, sy)
             if m < 3:
                 continue
             amin, amax = math.inf, -math.inf
             for v in range(m):
                 amin, amax = min(amin, sx[v]), max(amax, sx[v])
             left, right = math.inf, -math.inf            # checks [i, i+1] wholly inside
-            if bmin <= j and j + 1.0 <= bmax:
-                l0, r0 = _section(xs, ys, n, float(j))
-                l1, r1 = _section(xs, ys, n, j + 1.0)
+            if bmin <= y0 and y1 <= bmax:
+                l0, r0 = _section(xs, ys, n, y0)
+                l1, r1 = _section(xs, ys, n, y1)
                 left, right = max(l0, l1), min(r0, r1)
-            for i in range(int(math.floor(amin)), int(math.ceil(amax))):
+            for i in range(int(math.floor(amin + xo)), int(math.ceil(amax + xo))):
                 value = v0 if (i + j) % 2 == 0 else v1
-                if left <= i and i + 1.0 <= right:
+                x0, x1 = i - xo, i + 1.0 - xo
+                if left <= x0 and x1 <= right:
                     # film area of the projected square: jacobian * int int depth^-3
-                    z_ac = z0 + za * i + zb * j
+                    z_ac = z0 + za * x0 + zb * y0
                     z_ad = z_ac + zb
                     z_bc = z_ac + za
                     z_bd = z_bc + zb
                     area = jacobian * (z_ad + z_bc) / (2.0 * z_ac * z_ad * z_bc * z_bd)
                 else:
-                    k = _clip(sx, sy, m, 1.0, 0.0, i + 1.0, cx, cy)
-                    k = _clip(cx, cy, k, -1.0, 0.0, -float(i), tx, ty)
+                    k = _clip(sx, sy, m, 1.0, 0.0, x1, cx, cy)
+                    k = _clip(cx, cy, k, -1.0, 0.0, -x0, tx, ty)
                     area = _film_area(tx, ty, k, frame, d1) if k >= 3 else 0.0
                 values += value * area
                 areas += area
