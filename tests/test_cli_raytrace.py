@@ -64,3 +64,16 @@ def test_render_resolution_and_engine_flags(tmp_path):
         out = run("render", "--scene", "rect-focus", "--resolution", bad, "-o", str(tmp_path / "x.npy"))
         assert out.returncode == 2 and out.stderr.count("\n") == 1 and "--resolution" in out.stderr
     assert not (tmp_path / "x.npy").exists()
+
+
+def test_reference_takes_a_resolution_and_says_what_its_bound_is(tmp_path):
+    out = run("reference", "--scene", "checker-pinhole", "--resolution", "24x16",
+              "-o", str(tmp_path / "r.npy"), "--bound", str(tmp_path / "b.npy"))
+    assert out.returncode == 0, out.stderr
+    line = json.loads(out.stdout)
+    assert line["bound_kind"] == "deterministic" and line["confidence"] is None
+    assert 0 < line["bound"] <= 1e-3 and line["method"] == "exact-checkerboard"
+    assert np.load(tmp_path / "r.npy").shape == (16, 24)
+    out = run("reference", "--scene", "slivers", "--resolution", "6x4", "-o", str(tmp_path / "s.npy"))
+    line = json.loads(out.stdout)
+    assert (line["bound_kind"], line["confidence"]) in (("statistical", 0.999), ("exact", None))

@@ -37,3 +37,12 @@ def test_readme_and_sampler_docs_list_every_registered_sampler():
     for name in samplers.names():
         assert f"| `{name}` |" in readme, name
         assert f"`{name}`" in guide, name
+
+
+def test_the_grid_examples_in_the_sampler_docs_are_what_grid4d_uses():
+    """docs/samplers.md once said 24 gives 4x3x2x1; balanced_factors gives 3x2x2x2."""
+    guide = (DOCS / "samplers.md").read_text()
+    claims = re.findall(r"(\d+) gives `(\d+(?:x\d+){3})`", guide)
+    assert len(claims) >= 3
+    for n, grid in claims:
+        assert "x".join(map(str, samplers.balanced_factors(int(n), 4))) == grid, n

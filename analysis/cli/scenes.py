@@ -26,7 +26,9 @@ def add_commands(commands):
     ren.set_defaults(run=run_render)
 
     ref = commands.add_parser("reference", help="exact (or bounded) reference image")
-    ref.add_argument("--scene", required=True)
+    ref.add_argument("--scene", required=True, help="built-in name or scene file (TOML)")
+    ref.add_argument("--resolution", default=None, metavar="COLSxROWS",
+                     help="replace the scene's resolution (the film window stays)")
     ref.add_argument("-o", "--output", required=True, help="ref.npy")
     ref.add_argument("--bound", default=None, help="also write the per-pixel bound (.npy)")
     ref.set_defaults(run=run_reference)
@@ -95,6 +97,8 @@ def run_reference(args):
     if args.bound:
         check_suffix(args.bound, (".npy",), "--bound")
     scene = load_scene(args.scene)
+    if args.resolution is not None:
+        scene = with_resolution(scene, args.resolution)
     start = time.perf_counter()
     ref = reference(scene)
     seconds = time.perf_counter() - start

@@ -1,32 +1,26 @@
 """Exact pixel integrals where mathematics allows, a bounded estimate elsewhere.
 
 ``reference(scene)`` returns the image a box filter over pixel x aperture x shutter
-would give with infinitely many samples, with a guaranteed per-pixel error bound:
+would give with infinitely many samples, with a per-pixel error bound
+(`Reference.bound`, `bound_kind`, `confidence`):
 
-1. pinhole checkerboard of any orientation (to the horizon): every pixel's
-   footprint on the plane is a convex polygon (the film pixel is first clipped to
-   the half-plane of rays that hit the plane within a depth D); each check
-   inside its bounding box is clipped against it, mapped back to the film (a
-   homography keeps polygons polygons) and measured by the shoelace formula. The
-   band between depth D and the horizon is given the mean check value and its area
-   times |v0 - v1| / 2 is the bound; above the horizon is background, exactly.
-2. fronto-parallel static rectangles through a square aperture (or a pinhole): a
-   ray hits a rectangle when an x condition on (film x, lens x) and a y condition on
-   (film y, lens y) both hold, so every probability is an x area times a y area,
-   each a unit square clipped by straight lines. Occlusion is exact by
-   inclusion-exclusion over the nearer rectangles.
-   Through a round lens the same products become piecewise linear functions of the
-   lens coordinates, integrated over the disk in closed form (raytrace._disk_exact).
-3. pinhole, fronto-parallel rectangles moving parallel to the film: the covered
-   fraction of a pixel is a product of two piecewise linear functions of time;
-   between their breakpoints it is quadratic and Simpson's rule is exact.
+1. pinhole checkerboard of any orientation (`_checkerboard`): every pixel's footprint
+   on the plane is a convex polygon; each check it touches is clipped against it (or,
+   whole, measured in closed form) and its film area summed. A finite board is exact;
+   on an infinite one, a pixel reaching the horizon is exact to a depth D of its own
+   and the band beyond carries a deterministic bound that falls like 1/D^2.
+2. pinhole rectangles of any orientation (`_polygons`): film half-planes and
+   inclusion-exclusion over the ones that overlap on the film, exact.
+3. fronto-parallel static rectangles (`_rectangles`: square aperture or pinhole; `_disk`:
+   round aperture) and pinhole rectangles sliding parallel to the film (`_moving`):
+   exact closed forms.
 
-Anything else is estimated with Owen-scrambled Sobol samples over all used dimensions,
-several independent scrambles per pixel, with 4 standard errors as the bound and
-``exact=False``.
+Anything else is estimated (`_estimate`) with Owen-scrambled Sobol samples over all
+used dimensions, several independent scrambles per pixel, with a statistical bound
+(``confidence`` 0.999 per pixel) plus a deterministic term for rectangles no sample
+saw; ``exact=False``. docs/scene-format.md lists every route.
 
-One module per route (`_checkerboard`, `_rectangles`, `_disk`, `_moving`,
-`_estimate`); this facade only picks the route.
+One module per route; this facade only picks the route.
 """
 
 from __future__ import annotations
@@ -38,7 +32,7 @@ from ._checkerboard import checkerboard_pinhole
 from ._disk import rectangles_disk
 from ._estimate import estimate
 from ._moving import rectangles_moving
-from ._polygons import MAX_RECTANGLES, rectangles_pinhole
+from ._polygons import rectangles_pinhole
 from ._rectangles import camera_rectangles, rectangles_static
 from ._result import Reference
 
@@ -85,6 +79,8 @@ def reference(scene, *, pair_budget=None, estimate_spp=256, scrambles=8, rng=0):
                 return Reference(image, np.zeros(image.shape), True, "exact-rectangles-disk")
             if moving and camera.pinhole:
                 return rectangles_moving(camera, world, rects, shutter)
-        if camera.pinhole and still and len(world.rectangles) <= MAX_RECTANGLES:
-            return rectangles_pinhole(camera, world, shutter[0])
+        if camera.pinhole and still:
+            exact = rectangles_pinhole(camera, world, shutter[0])
+            if exact is not None:
+                return exact
     return estimate(scene, spp=estimate_spp, scrambles=scrambles, rng=rng)

@@ -21,7 +21,7 @@ from ..geometry import clip_convex, polygon_area
 from ._checkerboard import _pixel_polygons
 from ._result import Reference
 
-MAX_RECTANGLES = 12
+MAX_SUBSETS = 1 << 14        # inclusion-exclusion terms whose region meets the film
 
 
 def _affine(vector, d1):
@@ -69,8 +69,11 @@ def _clip_rows(poly, count, rows):
     return poly, count
 
 
-def rectangles_pinhole(camera, world, time):
-    """Exact image of static rectangles of any orientation through a pinhole."""
+def rectangles_pinhole(camera, world, time, max_subsets=MAX_SUBSETS):
+    """Exact image of static rectangles of any orientation through a pinhole, or None
+    when the rectangles overlap on the film so much that inclusion-exclusion would take
+    more than ``max_subsets`` terms (any number of rectangles that overlap little is
+    fine: a subset whose region misses the film window is never expanded)."""
     pixels = _pixel_polygons(camera)
     P = len(pixels)
     area_pixel = camera.pixel_m[0] * camera.pixel_m[1]
@@ -78,6 +81,7 @@ def rectangles_pinhole(camera, world, time):
     window = np.array([[[xmin, ymin], [xmax, ymin], [xmax, ymax], [xmin, ymax]]])
     planes = film_halfplanes(camera, world, time)
     image = np.full(P, float(world.background))
+    budget = [max_subsets]
     for k, plane in enumerate(planes):
         if plane is None:
             continue
@@ -92,16 +96,18 @@ def rectangles_pinhole(camera, world, time):
                 continue
             others.append(np.vstack([other[0], nearer]))
         weight = float(world.rectangles[k].value) - float(world.background)
-        visible = _visible_area(pixels, window, plane[0], others)
+        visible = _visible_area(pixels, window, plane[0], others, budget)
+        if visible is None:
+            return None
         image += weight * visible / area_pixel
     shape = (camera.rows, camera.columns)
     return Reference(image.reshape(shape), np.zeros(shape), True, "exact-rectangles-polygon")
 
 
-def _visible_area(pixels, window, own, others):
+def _visible_area(pixels, window, own, others, budget):
     """Area of each pixel inside ``own`` and outside every region of ``others``, by
     inclusion-exclusion; subsets whose region misses the film window are skipped with
-    all their supersets."""
+    all their supersets. None once more than ``budget[0]`` terms were needed."""
     P = len(pixels)
     total = np.zeros(P)
     stack = [((), own)]
@@ -110,6 +116,9 @@ def _visible_area(pixels, window, own, others):
         probe, probe_count = _clip_rows(window.copy(), np.array([4]), rows)
         if probe_count[0] < 3 or polygon_area(probe, probe_count)[0] == 0.0:
             continue
+        budget[0] -= 1
+        if budget[0] < 0:
+            return None
         poly, count = _clip_rows(pixels, np.full(P, 4), rows)
         total += (-1.0) ** len(subset) * polygon_area(poly, count)
         start = subset[-1] + 1 if subset else 0
