@@ -255,3 +255,24 @@ def test_film_motion_with_a_rounding_depth_component_stays_exact():
                 "velocity": [0.2 * math.cos(angle), 0.05, 0.2 * math.sin(angle)]}]}}
     ref = check_within_bound(data)
     assert ref.method == "exact-moving-rectangles" and ref.exact
+
+
+@pytest.mark.parametrize("normal, origin, extent", [
+    ([1.86211235417081e-16, 1.0, 0.0], [1.0, 0.0, 0.0], None),     # 1e-16 m from the eye
+    ([0.0, 1.0, 2.225073858507e-311], [0.0, 0.0, 1.0], None),       # subnormal tilt
+    ([0.0, 1.5546735993802262e-112, 1.0], [0.0, 1.0, 1.0], None),
+    ([0.0, 1.0, 1e-20], [0.1, 0.0, 1.0], 0.8),
+    ([0.0, 1.0, 0.0], [0.0, 0.25, 1.0], 1.0),                      # board edge at depth 0
+])
+def test_planes_through_or_beside_the_eye(normal, origin, extent):
+    """Found by SAMPLAB_SLOW runs: a plane a hair from the eye is seen edge-on, half the
+    film on the check at the eye's foot; a board whose near edge is at depth 0."""
+    world = {"kind": "checkerboard", "origin": origin, "normal": normal, "axis": [0.0, 0.0, 1.0],
+             "check_size_m": 0.3, "values": [0.2, 0.9], "background": 0.5}
+    if extent is not None:
+        world["half_extent_m"] = extent
+    camera = {"look_from": [0.0, 0.0, 0.0], "look_at": [0.0, 0.0, 1.0], "up": [1.0, 0.0, 0.0],
+              "focal_length_mm": 18.0, "film_window_mm": [-4.0, -4.0, 4.0, 4.0],
+              "resolution": [3, 2], "film_distance_mm": 18.0}
+    ref = check_within_bound({"camera": camera, "world": world})
+    assert ref.max_bound <= 1e-12 and ref.confidence is None

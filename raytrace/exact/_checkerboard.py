@@ -56,8 +56,12 @@ def local_board(camera, world):
     shift_a, shift_b = float(np.round(alpha)), float(np.round(beta))
     values = tuple(world.values) if (shift_a + shift_b) % 2 == 0 else tuple(world.values[::-1])
     half = world.half_extent_m / c
-    return Board(world.normal, world.axis, world.second, c, values, world.background,
-                 float(-(relative @ world.normal)), (alpha - shift_a, beta - shift_b),
+    k = float(-(relative @ world.normal))
+    # lengths in units of |k|: the image is the same at any scale, and products of four
+    # depths can no longer underflow when the plane passes 1e-100 m from the eye
+    scale = abs(k) if k != 0.0 else 1.0
+    return Board(world.normal, world.axis, world.second, c / scale, values, world.background,
+                 k / scale, (alpha - shift_a, beta - shift_b),
                  (-half - alpha, half - alpha, -half - beta, half - beta))
 
 
@@ -139,6 +143,8 @@ def _sum_checks_compiled(camera, world, near_poly, near_count):
     frame = _eye_frame(camera, world)
     jacobian = camera.film_distance_m**2 * abs(world.k) * c * c
     value_sum, area_sum = np.zeros(len(near_poly)), np.zeros(len(near_poly))
+    used = (np.arange(footprint.shape[1])[None, :] < near_count[:, None])[..., None]
+    footprint = np.where(used, footprint, 0.0)          # unused slots may map to infinity
     count = np.where(np.isfinite(footprint).all(axis=(1, 2)), near_count, 0)
     sum_checks_rows(np.ascontiguousarray(np.nan_to_num(footprint)), count.astype(np.int64), frame,
                     camera.film_distance_m, jacobian, float(world.values[0]), float(world.values[1]),
@@ -175,12 +181,16 @@ def _far_band_bound(camera, world, hit_poly, hit_count, film_normal, film_offset
     V = inner.shape[1]
     used = np.arange(V)[None, :] < inner_count[:, None]
     nxt = np.where(np.arange(V)[None, :] + 1 < inner_count[:, None], np.arange(V)[None, :] + 1, 0)
-    z0 = abs(k) * d1 / np.where(used, np.maximum(g, eps[:, None]), 1.0)
-    z1 = np.take_along_axis(z0, nxt, axis=1)
-    step = np.abs(np.take_along_axis(ab, nxt[..., None], axis=1) - ab)     # (P, V, 2)
-    weight = (z0 + z1) / (2.0 * z0 * z0 * z1 * z1)
+    # reciprocal depths r = 1 / z = g / (|k| d1): (z0 + z1) / (2 z0^2 z1^2) is
+    # (r0 + r1) r0 r1 / 2, which cannot overflow
+    r0 = np.where(used, np.maximum(g, eps[:, None]), 0.0) / (abs(k) * d1)
+    r1 = np.take_along_axis(r0, nxt, axis=1)
+    with np.errstate(invalid="ignore", over="ignore"):
+        step = np.abs(np.take_along_axis(ab, nxt[..., None], axis=1) - ab)     # (P, V, 2)
+    weight = 0.5 * (r0 + r1) * r0 * r1
     weight = np.where(used & (inner_count[:, None] >= 3), weight, 0.0)
-    along = np.nan_to_num((weight[..., None] * step).sum(axis=1), nan=np.inf)  # (P, 2)
+    with np.errstate(invalid="ignore", over="ignore"):
+        along = np.nan_to_num((weight[..., None] * step).sum(axis=1), nan=np.inf)  # (P, 2)
     line = d1 * d1 * abs(k) * c * c * along.min(axis=1)
     return line * (1.0 + 1e-9) + sliver
 
@@ -210,6 +220,10 @@ def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND, c
     background = np.full(shape, float(world.background))
     if k == 0.0:                     # the eye lies in the plane: rays graze it, measure 0
         return Reference(background, np.zeros(shape), True, "exact-checkerboard")
+    if abs((world.origin - camera.eye) @ world.normal) < 1e-9 * world.check_size_m:
+        beside = _eye_on_plane(camera, board, abs((world.origin - camera.eye) @ world.normal))
+        if beside.max_bound <= target:
+            return beside
     sigma = math.copysign(1.0, k)
     # g(f) = sigma n . D(f) > 0 on the film where rays hit the plane; depth = |k| d1 / g.
     film_normal = -sigma * np.array([n @ camera.u, n @ camera.v])
@@ -233,13 +247,13 @@ def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND, c
         depth_max = float(-((corners - camera.eye) @ camera.w).min())
         if depth_max <= 0:           # the whole board is behind the camera
             return Reference(background, np.zeros(shape), True, "exact-checkerboard")
-        h = np.full(P, abs(k) * d1 / (depth_max * (1.0 + 1e-9)))
+        h = np.full(P, abs((world.origin - camera.eye) @ n) * d1 / (depth_max * (1.0 + 1e-9)))
     else:
         # exact to its deepest point where that is shallow enough; otherwise (and where
         # the footprint reaches the horizon) truncated at a depth of its own
         deepest = np.where(np.isfinite(g_min), g_min / (1.0 + 1e-9), 0.0)
         h = deepest.copy()
-        scale = abs(k) * d1 / world.check_size_m            # g at the depth of one check
+        scale = abs(k) * d1 / board.check_size_m            # g at the depth of one check
         deep = (hit_count >= 3) & (g_min < scale / 4.0)
         if deep.any():
             h[deep] = _horizon_depths(camera, board, hit_poly[deep], hit_count[deep], film_normal,
@@ -269,6 +283,58 @@ def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND, c
         bound = np.where(bound > 0, bound + 1e-12, 0.0)
     bound = bound.reshape(shape)
     return Reference(image, bound, bool(np.all(bound == 0)), "exact-checkerboard")
+
+
+def _eye_on_plane(camera, board, distance):
+    """The plane passes ``distance`` (under 1e-9 checks) from the eye: a ray that meets
+    it at g = sigma n . D does so within distance (|D| / g + 1) of the eye's foot, so
+    beside the foot on the side of each check edge through the foot that the ray points
+    to, unless g is so small that it reaches the next check edge or board edge, at
+    rho checks from the foot. That film band next to the horizon is the bound (times
+    the range of the values)."""
+    n, d1 = board.normal, camera.film_distance_m
+    sigma = math.copysign(1.0, board.k)
+    pixels = _pixel_polygons(camera)
+    P = len(pixels)
+    area_pixel = camera.pixel_m[0] * camera.pixel_m[1]
+    hit, hit_count = clip_convex(pixels, np.full(P, 4), -sigma * np.array([n @ camera.u, n @ camera.v]),
+                                 -sigma * d1 * (n @ camera.w))
+    total = board.background * (area_pixel - polygon_area(hit, hit_count))
+    rho = [1.0 if x == 0.0 else min(abs(x - math.floor(x)), abs(math.ceil(x) - x)) or 1.0
+           for x in board.lattice]
+    rho += [abs(x) for x in board.limits if math.isfinite(x) and x != 0.0]
+    xmin, ymin, xmax, ymax = camera.window_m
+    longest = math.sqrt(max(abs(xmin), abs(xmax))**2 + max(abs(ymin), abs(ymax))**2 + d1 * d1)
+    reach = min(rho) * board.check_size_m * distance          # in metres (board is in units of k)
+    g_band = distance * longest / max(reach - distance, 1e-300)
+    band, band_count = clip_convex(hit, hit_count, sigma * np.array([n @ camera.u, n @ camera.v]),
+                                   sigma * d1 * (n @ camera.w) + g_band)
+    values = [*board.values, board.background]
+    bound = (max(values) - min(values)) * polygon_area(band, band_count) / area_pixel
+    bound = np.where(bound > 0, bound * (1 + 1e-9) + 1e-15, 0.0)
+    for sign_a in (1.0, -1.0):
+        for sign_b in (1.0, -1.0):
+            poly, count = hit, hit_count
+            for axis, sign in ((board.axis, sign_a), (board.second, sign_b)):
+                # sign * (D . axis) >= 0, with D = (x u + y v - d1 w)
+                normal = -sign * np.array([axis @ camera.u, axis @ camera.v])
+                poly, count = clip_convex(poly, count, normal, -sign * d1 * (axis @ camera.w))
+            total += _foot_value(board, sign_a, sign_b) * polygon_area(poly, count)
+    shape = (camera.rows, camera.columns)
+    return Reference((total / area_pixel).reshape(shape), bound.reshape(shape),
+                     bool(np.all(bound == 0)), "exact-checkerboard")
+
+
+def _foot_value(board, sign_a, sign_b):
+    """The value just beside the foot (plane coordinates 0, 0) toward (sign_a, sign_b)."""
+    index, inside = [], True
+    for offset, (low, high), sign in ((board.lattice[0], board.limits[:2], sign_a),
+                                      (board.lattice[1], board.limits[2:], sign_b)):
+        index.append(math.floor(offset) - (1 if offset == math.floor(offset) and sign < 0 else 0))
+        inside &= (low < 0 or (low == 0 and sign > 0)) and (high > 0 or (high == 0 and sign < 0))
+    if not inside:
+        return board.background
+    return board.values[(index[0] + index[1]) % 2]
 
 
 def spread_target(world, target):
