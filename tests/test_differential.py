@@ -257,17 +257,17 @@ def test_film_motion_with_a_rounding_depth_component_stays_exact():
     assert ref.method == "exact-moving-rectangles" and ref.exact
 
 
-@pytest.mark.parametrize("normal, origin, extent", [
-    ([1.86211235417081e-16, 1.0, 0.0], [1.0, 0.0, 0.0], None),     # 1e-16 m from the eye
-    ([0.0, 1.0, 2.225073858507e-311], [0.0, 0.0, 1.0], None),       # subnormal tilt
-    ([0.0, 1.5546735993802262e-112, 1.0], [0.0, 1.0, 1.0], None),
-    ([0.0, 1.0, 1e-20], [0.1, 0.0, 1.0], 0.8),
-    ([0.0, 1.0, 0.0], [0.0, 0.25, 1.0], 1.0),                      # board edge at depth 0
+@pytest.mark.parametrize("normal, origin, axis, extent", [
+    ([1.86211235417081e-16, 1.0, 0.0], [1.0, 0.0, 0.0], [0, 0, 1], None),   # 1e-16 m away
+    ([0.0, 1.0, 2.225073858507e-311], [0.0, 0.0, 1.0], [0, 0, 1], None),     # subnormal tilt
+    ([0.0, 1.5546735993802262e-112, 1.0], [0.0, 1.0, 1.0], [0, 1, 0], None),
+    ([0.0, 1.0, 1e-20], [0.1, 0.0, 1.0], [0, 0, 1], 0.8),
+    ([0.0, 1.0, 0.0], [0.0, 0.25, 1.0], [0, 0, 1], 1.0),                    # near edge at depth 0
 ])
-def test_planes_through_or_beside_the_eye(normal, origin, extent):
+def test_planes_through_or_beside_the_eye(normal, origin, axis, extent):
     """Found by SAMPLAB_SLOW runs: a plane a hair from the eye is seen edge-on, half the
     film on the check at the eye's foot; a board whose near edge is at depth 0."""
-    world = {"kind": "checkerboard", "origin": origin, "normal": normal, "axis": [0.0, 0.0, 1.0],
+    world = {"kind": "checkerboard", "origin": origin, "normal": normal, "axis": axis,
              "check_size_m": 0.3, "values": [0.2, 0.9], "background": 0.5}
     if extent is not None:
         world["half_extent_m"] = extent
