@@ -148,7 +148,7 @@ def footprint_shares(scene, camera):
     inner one (every ray through the pixel hits it). A rectangle is hidden in a pixel
     that a rectangle wholly nearer covers: every ray's depth grows along it, so it meets
     the nearer one first."""
-    from ._checkerboard import _pixel_polygons
+    from ._board import _pixel_polygons
 
     pixels = _pixel_polygons(camera)
     area_pixel = camera.pixel_m[0] * camera.pixel_m[1]

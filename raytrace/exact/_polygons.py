@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry import clip_convex, polygon_area
-from ._checkerboard import _pixel_polygons
+from ._board import _pixel_polygons
 from ._result import Reference
 
 MAX_SUBSETS = 1 << 14        # inclusion-exclusion terms whose region meets the film
