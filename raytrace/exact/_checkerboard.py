@@ -50,9 +50,13 @@ def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND, c
     background = np.full(shape, float(world.background))
     if k == 0.0:                     # the eye lies in the plane: rays graze it, measure 0
         return Reference(background, np.zeros(shape), True, "exact-checkerboard")
-    if abs((world.origin - camera.eye) @ world.normal) < 1e-9 * world.check_size_m:
-        beside = _eye_on_plane(camera, board, abs((world.origin - camera.eye) @ world.normal))
-        if beside.max_bound <= target:
+    # a plane a hair from the eye: an infinite one by its limit (the general route
+    # loses the check edges through the eye's foot there), any one below 1e-100 checks
+    distance = abs((world.origin - camera.eye) @ world.normal)
+    hair = distance < 1e-9 * world.check_size_m
+    if hair and (math.isinf(world.half_extent_m) or distance < 1e-100 * world.check_size_m):
+        beside = _eye_on_plane(camera, board, distance)
+        if beside.max_bound <= target or distance < 1e-100 * world.check_size_m:
             return beside
     sigma = math.copysign(1.0, k)
     # g(f) = sigma n . D(f) > 0 on the film where rays hit the plane; depth = |k| d1 / g.
