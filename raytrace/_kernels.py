@@ -18,9 +18,12 @@ import math
 import numpy as np
 
 from samplers.kernels import jit as _jit
+
+from .worlds import DEPTH_TIE
 from samplers.kernels import available, owen_coordinate as _owen, stratum_coordinate as _stratum
 
 APERTURES = {"pinhole": 0, "square": 1, "concentric": 2, "polar": 3}
+_KEEP = 1.0 - DEPTH_TIE          # worlds.shade_rectangles' tie rule
 
 
 def camera_parameters(camera):
@@ -172,7 +175,7 @@ def _rectangles_block(ox, oy, dir_x, dir_y, dz, n, times, timed, rects, backgrou
             t = (cn - (nx * ox[j] + ny * oy[j] + nz * 0.0)) / (nx * dir_x[j] + ny * dir_y[j] + nz * dz)
             a = ((ux * ox[j] + uy * oy[j] + uz * 0.0) + t * (ux * dir_x[j] + uy * dir_y[j] + uz * dz)) - cu
             b = ((vx * ox[j] + vy * oy[j] + vz * 0.0) + t * (vx * dir_x[j] + vy * dir_y[j] + vz * dz)) - cv
-            closer = (t > 0.0) & (t < best[j]) & (abs(a) <= 1.0) & (abs(b) <= 1.0)
+            closer = (t > 0.0) & (t < best[j] * _KEEP) & (abs(a) <= 1.0) & (abs(b) <= 1.0)
             best[j] = t if closer else best[j]
             values[j] = value if closer else values[j]
 

@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
+# Depths equal to this relative tolerance are a tie, won by the rectangle listed first:
+# coplanar rectangles then follow the rule whatever the rounding of their own normals.
+DEPTH_TIE = 1e-12
+
 
 def _dot(vector, components):
     """vector . components for 3 components, each an array or a scalar; zero entries
@@ -82,8 +86,9 @@ def shade_rectangles(world, origins, directions, times=None):
             t = (c_n - _dot(n, origins)) / _dot(n, directions)
             a = _dot(hu, origins) + t * _dot(hu, directions) - c_u
             b = _dot(hv, origins) + t * _dot(hv, directions) - c_v
-            # Strictly nearer wins, so at equal depth the rectangle listed first is seen.
-            closer = (t > 0) & (t < best_t) & (np.abs(a) <= 1.0) & (np.abs(b) <= 1.0)
+            # Nearer by more than DEPTH_TIE wins, so at equal depth the one listed first is seen.
+            closer = ((t > 0) & (t < best_t * (1.0 - DEPTH_TIE)) & (np.abs(a) <= 1.0)
+                      & (np.abs(b) <= 1.0))
         best_t = np.where(closer, t, best_t)
         value = np.where(closer, rect.value, value)
     return value

@@ -99,7 +99,8 @@ def shade(world, origin, direction, times):
             t = np.einsum("ij,j->i", centre - origin, n) / (direction @ n)
             x = origin + t[:, None] * direction - centre
             inside = (np.abs(x @ hu) <= hu @ hu) & (np.abs(x @ hv) <= hv @ hv)
-            nearer = inside & (t > 0) & (t < best)       # strictly: the first listed wins ties
+            # equal depth to 1e-12 relative is a tie, won by the rectangle listed first
+            nearer = inside & (t > 0) & (t < best * (1.0 - 1e-12))
         best = np.where(nearer, t, best)
         value = np.where(nearer, rect["value"], value)
     return value

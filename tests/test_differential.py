@@ -276,3 +276,29 @@ def test_planes_through_or_beside_the_eye(normal, origin, axis, extent):
               "resolution": [3, 2], "film_distance_mm": 18.0}
     ref = check_within_bound({"camera": camera, "world": world})
     assert ref.max_bound <= 1e-12 and ref.confidence is None
+
+
+def test_coplanar_rectangles_follow_the_listing_order_in_every_engine_and_route():
+    """Found by SAMPLAB_SLOW: two coplanar rectangles whose normals round differently
+    gave the renderer (numpy and numba) the one listed second, the reference the first."""
+    from raytrace import render
+
+    def rect(centre, half_u, half_v, value):
+        return {"center": centre, "half_u": half_u, "half_v": half_v, "value": value}
+
+    data = {"camera": {"look_from": [0, 0, 0], "look_at": [0, 0, 1], "up": [0, 0.5, 1.3],
+                       "focal_length_mm": 18.0, "film_window_mm": [-4, -4, 4, 4],
+                       "resolution": [2, 2], "film_distance_mm": 18.0},
+            "world": {"kind": "rectangles", "background": 0.0, "rectangles": [
+                rect([0, 0, 0.3], [-0.5, 0, 0], [0, 0.5, 0], 1.0),
+                rect([0, 0, 0.3], [-0.75, 0, 0], [0, 0.34765625, 0], 0.0)]}}
+    ref = check_within_bound(data)
+    assert ref.exact and np.all(ref.image == 1.0)
+    scene = scene_from_dict(data)
+    for engine in ("numpy", "numba"):
+        assert np.all(render(scene, "jittered", 4, rng=0, engine=engine) == 1.0), engine
+    tilted = {**data, "world": {**data["world"], "rectangles": [
+        rect([0, 0, 0.3], [-0.5, 0, 0.01], [0, 0.5, 0], 1.0),
+        rect([0, 0, 0.3], [-0.75, 0, 0.015], [0, 0.34765625, 0], 0.0)]}}
+    ref = check_within_bound(tilted)
+    assert ref.method == "exact-rectangles-polygon" and np.all(ref.image == 1.0)

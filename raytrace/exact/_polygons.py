@@ -8,7 +8,7 @@ sigma n.D(f) > 0 (sigma the sign of c.n), and inside it when |A(f)| <= sigma n.D
 behind the camera needs no care: its region is still these half-planes, unbounded if
 need be. Rectangle j is nearer than rectangle k at f when
 |c_j.n_j| sigma_k n_k.D(f) < |c_k.n_k| sigma_j n_j.D(f), another affine half-plane
-(coplanar rectangles: the one listed first wins, as in the tracer). The area of a
+(at equal depth, to the tracer's DEPTH_TIE, the one listed first wins). The area of a
 pixel where k is seen is then, by inclusion-exclusion over the others, a signed sum
 of areas of pixels clipped by half-planes, each exact to rounding.
 """
@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry import clip_convex, polygon_area
+from ..worlds import DEPTH_TIE
 from ._board import _pixel_polygons
 from ._result import Reference
 
@@ -54,10 +55,13 @@ def film_halfplanes(camera, world, time):
 
 
 def _nearer(planes, j, k):
-    """Half-plane (px, py, q) where rectangle j is strictly nearer than k, or 'all' /
-    'none' where their depths are equal everywhere (then the first listed wins)."""
+    """Half-plane (px, py, q) where rectangle j is seen in front of k, by the tracer's
+    rule: nearer by more than DEPTH_TIE, or listed first and not farther by more than
+    it; 'all' / 'none' where the rule is the same everywhere."""
     (_, front_j, cn_j), (_, front_k, cn_k) = planes[j], planes[k]
-    row = cn_j * front_k - cn_k * front_j
+    # t_j < t_k (1 - tie) for j listed after k; t_j <= t_k / (1 - tie) for j before
+    factor = (1.0 - DEPTH_TIE) if j > k else 1.0 / (1.0 - DEPTH_TIE)
+    row = cn_j * front_k - factor * cn_k * front_j
     if np.all(np.abs(row) <= 1e-12 * (np.abs(cn_j * front_k).max() + np.abs(cn_k * front_j).max())):
         return "all" if j < k else "none"
     return row

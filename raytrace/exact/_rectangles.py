@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from ..geometry import square_halfplanes_area
+from ..worlds import DEPTH_TIE
 from ._result import Reference
 
 MAX_OCCLUSION_RECTANGLES = 12
@@ -45,8 +46,17 @@ def camera_rectangles(camera, world, shutter):
     visible = [r for r in out if r["z"] > 0]
     if len(visible) > MAX_OCCLUSION_RECTANGLES:
         return None
-    # nearest first; equal depth: the one listed first wins, as in the tracer
-    return sorted(visible, key=lambda r: (r["z"], r["index"]))
+    # nearest first; equal depth (to the tracer's DEPTH_TIE): the one listed first wins
+    ordered = sorted(visible, key=lambda r: (r["z"], r["index"]))
+    swapped = True
+    while swapped:
+        swapped = False
+        for i in range(len(ordered) - 1):
+            a, b = ordered[i], ordered[i + 1]
+            if b["index"] < a["index"] and b["z"] * (1.0 - DEPTH_TIE) <= a["z"]:
+                ordered[i], ordered[i + 1] = b, a
+                swapped = True
+    return ordered
 
 
 def first_hit_terms(rects):
