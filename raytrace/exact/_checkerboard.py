@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ..geometry import clip_convex, polygon_area
-from ._board import _pixel_polygons, local_board
+from ._board import Board, _pixel_polygons, local_board
 from ._checks import footprint_cells, sum_checks, sum_checks_compiled
 from ._far_band import far_band_bound, horizon_depths, spread_target
 from ._result import Reference
@@ -50,14 +50,12 @@ def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND, c
     background = np.full(shape, float(world.background))
     if k == 0.0:                     # the eye lies in the plane: rays graze it, measure 0
         return Reference(background, np.zeros(shape), True, "exact-checkerboard")
-    # a plane a hair from the eye: an infinite one by its limit (the general route
-    # loses the check edges through the eye's foot there), any one below 1e-100 checks
+    # a plane a hair from the eye: an infinite one by its limit, whose bound is honest
+    # (the general route loses the check edges near the eye's foot there), a finite one
+    # by the general route unless it is within 1e-100 checks
     distance = abs((world.origin - camera.eye) @ world.normal)
-    hair = distance < 1e-9 * world.check_size_m
-    if hair and (math.isinf(world.half_extent_m) or distance < 1e-100 * world.check_size_m):
-        beside = _eye_on_plane(camera, board, distance)
-        if beside.max_bound <= target or distance < 1e-100 * world.check_size_m:
-            return beside
+    if distance < (1e-100 if math.isfinite(world.half_extent_m) else 1e-9) * world.check_size_m:
+        return _eye_on_plane(camera, board, distance)
     sigma = math.copysign(1.0, k)
     # g(f) = sigma n . D(f) > 0 on the film where rays hit the plane; depth = |k| d1 / g.
     film_normal = -sigma * np.array([n @ camera.u, n @ camera.v])
@@ -123,9 +121,11 @@ def _eye_on_plane(camera, board, distance):
     """The plane passes ``distance`` (under 1e-9 checks) from the eye: a ray that meets
     it at g = sigma n . D does so within distance (|D| / g + 1) of the eye's foot, so
     beside the foot on the side of each check edge through the foot that the ray points
-    to, unless g is so small that it reaches the next check edge or board edge, at
-    rho checks from the foot. That film band next to the horizon is the bound (times
-    the range of the values)."""
+    to. The bound covers the rays that fare otherwise: near the horizon (g so small
+    that they reach the next check or board edge, rho checks away), and, for an edge
+    nearer the foot than the plane's distance (taken as through the foot), the rays
+    that travel along its normal less than that; each a film band, times the range of
+    the values."""
     n, d1 = board.normal, camera.film_distance_m
     sigma = math.copysign(1.0, board.k)
     pixels = _pixel_polygons(camera)
@@ -133,19 +133,41 @@ def _eye_on_plane(camera, board, distance):
     area_pixel = camera.pixel_m[0] * camera.pixel_m[1]
     hit, hit_count = clip_convex(pixels, np.full(P, 4), -sigma * np.array([n @ camera.u, n @ camera.v]),
                                  -sigma * d1 * (n @ camera.w))
-    total = board.background * (area_pixel - polygon_area(hit, hit_count))
-    rho = [1.0 if x == 0.0 else min(abs(x - math.floor(x)), abs(math.ceil(x) - x)) or 1.0
-           for x in board.lattice]
-    rho += [abs(x) for x in board.limits if math.isfinite(x) and x != 0.0]
     xmin, ymin, xmax, ymax = camera.window_m
     longest = math.sqrt(max(abs(xmin), abs(xmax))**2 + max(abs(ymin), abs(ymax))**2 + d1 * d1)
-    reach = min(rho) * board.check_size_m * distance          # in metres (board is in units of k)
+    near = 1.0 / board.check_size_m            # checks as far as the plane is from the eye
+    lattice, limits, bands, rho = list(board.lattice), list(board.limits), [], []
+    for axis_index, axis in enumerate((board.axis, board.second)):
+        offsets = [(lattice, axis_index)] + [(limits, 2 * axis_index + s) for s in (0, 1)]
+        for values, i in offsets:
+            x = values[i]
+            if not math.isfinite(x):
+                continue
+            gap = abs(x) if values is limits else abs(x - round(x))
+            if gap <= near:                      # as good as through the foot
+                values[i] = 0.0 if values is limits else float(round(x))
+                if gap > 0:
+                    bands.append((axis, gap / near))
+                rho.append(1.0 if values is lattice else math.inf)
+            else:
+                rho.append(gap if values is limits else min(gap, 1.0 - gap))
+    foot = Board(board.normal, board.axis, board.second, board.check_size_m, board.values,
+                 board.background, board.k, tuple(lattice), tuple(limits))
+    reach = min(rho + [1.0]) * board.check_size_m * distance   # in metres
     g_band = distance * longest / max(reach - distance, 1e-300)
     band, band_count = clip_convex(hit, hit_count, sigma * np.array([n @ camera.u, n @ camera.v]),
                                    sigma * d1 * (n @ camera.w) + g_band)
+    doubtful = polygon_area(band, band_count)
+    for axis, share in bands:                    # |D . axis| <= share * longest
+        row = np.array([axis @ camera.u, axis @ camera.v])
+        width = share * longest
+        strip, strip_count = clip_convex(hit, hit_count, row, width + d1 * (axis @ camera.w))
+        strip, strip_count = clip_convex(strip, strip_count, -row, width - d1 * (axis @ camera.w))
+        doubtful = doubtful + polygon_area(strip, strip_count)
     values = [*board.values, board.background]
-    bound = (max(values) - min(values)) * polygon_area(band, band_count) / area_pixel
+    bound = (max(values) - min(values)) * doubtful / area_pixel
     bound = np.where(bound > 0, bound * (1 + 1e-9) + 1e-15, 0.0)
+    total = board.background * (area_pixel - polygon_area(hit, hit_count))
     for sign_a in (1.0, -1.0):
         for sign_b in (1.0, -1.0):
             poly, count = hit, hit_count
@@ -153,7 +175,7 @@ def _eye_on_plane(camera, board, distance):
                 # sign * (D . axis) >= 0, with D = (x u + y v - d1 w)
                 normal = -sign * np.array([axis @ camera.u, axis @ camera.v])
                 poly, count = clip_convex(poly, count, normal, -sign * d1 * (axis @ camera.w))
-            total += _foot_value(board, sign_a, sign_b) * polygon_area(poly, count)
+            total += _foot_value(foot, sign_a, sign_b) * polygon_area(poly, count)
     shape = (camera.rows, camera.columns)
     return Reference((total / area_pixel).reshape(shape), bound.reshape(shape),
                      bool(np.all(bound == 0)), "exact-checkerboard")
