@@ -138,6 +138,7 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy):
     # built by its form and traced as plain coordinates (a grid of one cell)
     grids = [form.grid(spp, dim) if form.layout == "strata" and form.grid is not None else None
              for form, dim in zip(forms, groups)]
+    tables = strata_tables(dict(zip(names, grids)), spp)
 
     def trace(pixels, gen):
         drawn = draw_groups(groups, forms, spp, strategy, gen, len(pixels))
@@ -148,7 +149,6 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy):
         return _kernels.pixel_means_strata(
             (uniforms["pixel"], uniforms.get("lens"), uniforms.get("time")),
             (orders.get("lens"), orders.get("time")), tables, pixels, *scene_args)
-    tables = strata_tables(dict(zip(names, grids)), spp)
     return trace
 
 
