@@ -7,6 +7,13 @@ import os
 import tempfile
 
 
+def _umask():
+    """The process's umask (read by setting it and putting it back)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_path(path):
     """A temporary path beside ``path`` (same suffix); renamed over ``path`` on success."""
@@ -16,6 +23,8 @@ def atomic_path(path):
         raise ValueError(f"output folder {folder!r} does not exist")
     fd, tmp = tempfile.mkstemp(prefix=".samplab-", suffix=os.path.splitext(path)[1], dir=folder)
     os.close(fd)
+    # mkstemp makes the file 0600; a written file follows the user's umask like any other
+    os.chmod(tmp, 0o666 & ~_umask())
     try:
         yield tmp
         os.replace(tmp, path)
