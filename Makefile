@@ -7,7 +7,7 @@ STAMP  := $(VENV)/.installed
 PEERS  := .venv-peers
 LLVM19 := /usr/lib/$(shell uname -m)-linux-gnu/libLLVM-19.so
 
-.PHONY: demo test bench bench-peers clean
+.PHONY: demo test lab bench bench-peers clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -22,6 +22,11 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# the lecture notebooks in JupyterLab (installs the [lab] extra into .venv first)
+lab: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[lab]'
+	$(BIN)/jupyter lab notebooks $(LAB_ARGS)    # e.g. LAB_ARGS="--no-browser --allow-root"
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/samplers.py

@@ -1,7 +1,6 @@
 """The lecture notebooks run top to bottom (small sizes) and are stored without outputs."""
 
 import json
-import os
 from pathlib import Path
 
 import pytest
@@ -31,3 +30,24 @@ def test_runs_top_to_bottom(path, monkeypatch):
     NotebookClient(book, timeout=300, kernel_name="python3",
                    resources={"metadata": {"path": str(path.parent)}}).execute()
     assert any(c.get("outputs") for c in book.cells if c.cell_type == "code")
+    # every cell that draws shows its picture (a forced Agg backend showed none)
+    drawing = [c for c in book.cells if c.cell_type == "code"
+               and any(w in c.source for w in ("plt.", "imshow", "display(Image"))]
+    assert drawing
+    for cell in drawing:
+        kinds = {kind for out in cell.outputs for kind in out.get("data", {})}
+        assert kinds & {"image/png", "image/gif"}, cell.source[:80]
+    if path.stem == "03-pixel-and-lens":
+        kinds = {kind for c in book.cells for out in c.get("outputs", []) for kind in out.get("data", {})}
+        assert "image/gif" in kinds                       # the focus sweep itself
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_tables_end_in_a_conclusion(path):
+    """A printed table or list of numbers is followed by a sentence that says what it
+    shows (computed from the numbers, so it stays true)."""
+    cells = json.loads(path.read_text())["cells"]
+    for cell in cells:
+        text = "".join(cell["source"])
+        if cell["cell_type"] == "code" and ("to_markdown" in text or "discrepancy of" in text):
+            assert any(w in text for w in ("wins", "beats", "Lowest")), text[:80]

@@ -16,10 +16,14 @@ RC = {
 
 
 def pyplot():
-    """matplotlib.pyplot with the Agg backend (no screen needed) and samplab's style."""
+    """matplotlib.pyplot with samplab's style, on the Agg backend (no screen needed)
+    except inside a Jupyter kernel, whose inline backend shows the figures."""
+    import sys
+
     import matplotlib
 
-    matplotlib.use("Agg")
+    if "ipykernel" not in sys.modules:
+        matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     plt.rcParams.update(RC)
