@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
 import tomllib
@@ -93,12 +94,18 @@ class _Reader:
         return f"{self.prefix}.{name}" if self.prefix else name
 
     def has(self, name):
+        self.used.add(name)
         return name in self.table
 
     def raw(self, name, default=KeyError):
         self.used.add(name)
         if name not in self.table:
             if default is KeyError:
+                # a misspelling is the likelier mistake: name it before the missing key
+                close = difflib.get_close_matches(name, [k for k in self.table if isinstance(k, str)],
+                                                  n=1, cutoff=0.75)
+                if close:
+                    raise ValueError(f"{self.key(close[0])}: unknown key; did you mean {name}?")
                 raise ValueError(f"{self.key(name)} is required")
             return default
         return self.table[name]
@@ -141,7 +148,9 @@ class _Reader:
     def finish(self):
         unknown = sorted(set(self.table) - self.used)
         if unknown:
-            raise ValueError(f"{self.key(unknown[0])}: unknown key; valid keys here: "
+            close = difflib.get_close_matches(unknown[0], sorted(self.used), n=1, cutoff=0.6)
+            hint = f"did you mean {close[0]}? " if close else ""
+            raise ValueError(f"{self.key(unknown[0])}: unknown key; {hint}valid keys here: "
                              f"{', '.join(sorted(self.used))}")
 
 

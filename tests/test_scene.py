@@ -108,3 +108,20 @@ def test_files_and_unknown_names(tmp_path):
     bad.write_text("name = [")
     with pytest.raises(ValueError, match="not valid TOML"):
         raytrace.load_scene(str(bad))
+
+
+@pytest.mark.parametrize("wrong, right", [("focal_lenght_mm", "focal_length_mm"),
+                                          ("film_windw_mm", "film_window_mm"),
+                                          ("resolutions", "resolution")])
+def test_a_misspelled_required_key_is_named_with_the_right_one(wrong, right):
+    """It was reported as the missing key, which sends the user looking for the wrong
+    mistake."""
+    data = edited(BASE, ["camera", right])
+    data["camera"][wrong] = BASE["camera"][right]
+    with pytest.raises(ValueError, match=f"camera.{wrong}: unknown key; did you mean {right}"):
+        scene_from_dict(data)
+
+
+def test_an_unknown_optional_key_offers_the_closest_valid_one():
+    with pytest.raises(ValueError, match="camera.shuter: unknown key; did you mean shutter"):
+        scene_from_dict(edited(BASE, ["camera", "shuter"], [0.0, 1.0]))

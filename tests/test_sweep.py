@@ -104,3 +104,24 @@ def test_cli_local_run_and_usage_errors(tmp_path):
     out = subprocess.run([sys.executable, "-m", "analysis.cli", "sweep", str(path),
                           "--scheduler", "tcp://127.0.0.1:1"], capture_output=True, text=True)
     assert out.returncode == 2 and "--scheduler needs --executor dask" in out.stderr
+
+
+def test_an_interrupted_sweep_says_how_to_resume(tmp_path, monkeypatch, capsys):
+    """It said "no output file was written" while the finished cases' parts were kept."""
+    import analysis.studies.sweep as sweep_module
+    from analysis.cli import main
+
+    path = write(tmp_path, output=str(tmp_path / "out.csv"))
+
+    def interrupted(sweep, **options):
+        parts = tmp_path / "out.csv.parts"
+        parts.mkdir()
+        for index in range(5):
+            (parts / f"case-{index:06d}.csv").write_text("case\n")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep_module, "run_sweep", interrupted)
+    assert main(["sweep", str(path)]) == 130
+    message = capsys.readouterr().err.strip()
+    assert len(message.splitlines()) == 1
+    assert "5 of 12 cases are kept" in message and "--resume" in message

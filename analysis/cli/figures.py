@@ -19,5 +19,6 @@ def run_figures(args):
 
     written = make_figures(args.output, quick=args.quick, only=names(args.only),
                            progress=args.progress)
-    print(f"wrote {len(written)} figures and index.md to {args.output}")
+    count = len(written)
+    print(f"wrote {count} figure{'s' if count != 1 else ''} and index.md to {args.output}")
     return 0

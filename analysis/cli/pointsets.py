@@ -107,7 +107,8 @@ def run_analyse(args):
         # NaN (a metric the frequency window could not reach) is not JSON: null
         print(json.dumps({k: None if v != v else v for k, v in metrics.items()}))
     else:
-        print(f"{args.file}: {metrics['realisations']} realisations of {metrics['n']} points "
+        count = metrics["realisations"]
+        print(f"{args.file}: {count} realisation{'s' if count != 1 else ''} of {metrics['n']} points "
               f"(periodogram to k_max = {metrics['k_max']})")
         print("| metric | value |\n|---|---|")
         for key, value in metrics.items():

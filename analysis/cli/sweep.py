@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 from ._options import add_progress
 
@@ -24,9 +25,17 @@ def run_sweep_command(args):
     if args.scheduler and args.executor != "dask":
         raise ValueError("--scheduler needs --executor dask")
     sweep = load_sweep(args.file)
-    path = run_sweep(sweep, executor=args.executor, scheduler=args.scheduler, workers=args.workers,
-                     resume=args.resume, progress=args.progress,
-                     log=lambda line: print(line, file=sys.stderr))
+    try:
+        path = run_sweep(sweep, executor=args.executor, scheduler=args.scheduler,
+                         workers=args.workers, resume=args.resume, progress=args.progress,
+                         log=lambda line: print(line, file=sys.stderr))
+    except KeyboardInterrupt:
+        parts = Path(str(sweep.output) + ".parts")
+        kept = len(list(parts.glob("case-*.csv"))) if parts.is_dir() else 0
+        print(f"samplab sweep: interrupted; {kept} of {len(sweep.cases)} cases are kept in "
+              f"{parts}; run the same command with --resume to finish the rest",
+              file=sys.stderr)
+        return 130
     print(summary(path), end="")
     print(f"{len(sweep.cases)} cases x {sweep.trials} trials -> {path}")
     return 0
