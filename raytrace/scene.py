@@ -308,6 +308,9 @@ def load_scene(name_or_path) -> Scene:
     if not path.exists():
         raise ValueError(f"unknown scene {text!r}: not a file, and not a built-in scene "
                          f"({', '.join(builtin_scenes())})")
+    if path.is_dir():
+        raise ValueError(f"scene {text!r} is a folder; give a scene file (TOML) or a built-in "
+                         f"scene ({', '.join(builtin_scenes())})")
     try:
         data = tomllib.loads(path.read_text())
     except tomllib.TOMLDecodeError as exc:

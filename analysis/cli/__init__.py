@@ -39,14 +39,21 @@ def _build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     """Run ``samplab`` with ``argv`` (default: ``sys.argv[1:]``); return the exit code."""
+    from ._options import check_outputs
+
     try:
         args = _build_parser().parse_args(argv)
+        check_outputs(args)                  # before any work: a bad -o loses nothing
         return args.run(args) or 0
     except UsageError as exc:
         print(exc, file=sys.stderr)
         return 2
     except (ValueError, TypeError) as exc:
         print(f"samplab: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:                   # a folder where a file was meant, no permission
+        where = f": {exc.filename}" if exc.filename else ""
+        print(f"samplab: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("samplab: interrupted; no output file was written", file=sys.stderr)

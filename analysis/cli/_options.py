@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 
 
 def names(text):
@@ -49,3 +50,39 @@ def add_case_options(parser):
                         help="shuffled, joint or identity (comma-separated for several)")
     parser.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")
     add_progress(parser)
+
+
+def check_outputs(args):
+    """Every output file an argument names (``-o``, ``--data``, ``--bound``) must be a
+    file in an existing folder: checked before any work. ``figures -o`` is a folder."""
+    for option, name in (("-o", "output"), ("--data", "data"), ("--bound", "bound")):
+        path = getattr(args, name, None)
+        if path is None or (args.command == "figures" and name == "output"):
+            continue
+        if os.path.isdir(path):
+            raise ValueError(f"{option} {path!r} is a folder; give a file name")
+        folder = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(folder):
+            raise ValueError(f"{option} {path!r}: the folder {folder!r} does not exist")
+
+
+def available_memory():
+    """Bytes of memory available now (MemAvailable), or the physical memory."""
+    try:
+        with open("/proc/meminfo") as handle:
+            for line in handle:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+
+
+def check_memory(scene, bytes_per_pixel, option="--resolution"):
+    """ValueError, before any work, when ``scene``'s image would not fit in memory."""
+    columns, rows = scene.camera.resolution
+    need, have = columns * rows * bytes_per_pixel, available_memory()
+    if need > have:
+        side = int((have / bytes_per_pixel) ** 0.5)
+        raise ValueError(f"{option} {columns}x{rows} needs about {need / 2**30:.1f} GiB; "
+                         f"{have / 2**30:.1f} GiB are available, enough for about {side}x{side}")

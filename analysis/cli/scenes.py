@@ -5,7 +5,11 @@ from __future__ import annotations
 import json
 import time
 
-from ._options import check_suffix
+from ._options import check_memory, check_suffix
+
+# bytes a pixel costs: the float64 image and, for a PNG, its clipped and 8-bit copies;
+# the reference's polygon clipping keeps a few hundred doubles per pixel alive
+RENDER_BYTES, REFERENCE_BYTES = 32, 4096
 
 
 def add_commands(commands):
@@ -67,6 +71,7 @@ def run_render(args):
     scene = load_scene(args.scene)
     if args.resolution is not None:
         scene = with_resolution(scene, args.resolution)
+    check_memory(scene, RENDER_BYTES)
     image = render(scene, args.sampler, args.spp, strategy=args.strategy, rng=args.seed,
                    engine=args.engine)
     write_image(args.output, image)
@@ -99,6 +104,7 @@ def run_reference(args):
     scene = load_scene(args.scene)
     if args.resolution is not None:
         scene = with_resolution(scene, args.resolution)
+    check_memory(scene, REFERENCE_BYTES)
     start = time.perf_counter()
     ref = reference(scene)
     seconds = time.perf_counter() - start

@@ -272,12 +272,14 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None):
     from .._io import atomic_open
     from .._progress import progress_bar
 
-    if not os.path.isdir(out_dir):
-        os.makedirs(out_dir)
     names = list(FIGURES) if only is None else list(only)
     for name in names:
         if name not in FIGURES:
             raise ValueError(f"unknown figure {name!r}; valid names: {', '.join(FIGURES)}")
+    if os.path.exists(out_dir) and not os.path.isdir(out_dir):
+        raise ValueError(f"-o {out_dir!r} is a file; give a folder for the figures")
+    if not os.path.isdir(out_dir):
+        os.makedirs(out_dir)
     bar = progress_bar(len(names), progress, label="samplab figures")
     try:
         for name in names:
@@ -286,9 +288,26 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None):
     finally:
         bar.close()
     flag = " --quick" if quick else ""
+    index = os.path.join(out_dir, "index.md")
+    entries = _index_entries(index)           # an --only run keeps the other figures' rows
+    entries.update({n: f"| ![{n}]({n}.png) | {FIGURES[n][1]} | "
+                       f"`samplab figures -o DIR --only {n}{flag}` |" for n in names})
     lines = ["# samplab lecture figures", "", "| figure | what it shows | command |", "|---|---|---|"]
-    lines += [f"| ![{n}]({n}.png) | {FIGURES[n][1]} | `samplab figures -o DIR --only {n}{flag}` |"
-              for n in names]
-    with atomic_open(os.path.join(out_dir, "index.md")) as handle:
+    lines += [entries[n] for n in FIGURES if n in entries]
+    with atomic_open(index) as handle:
         handle.write("\n".join(lines) + "\n")
     return names
+
+
+def _index_entries(index):
+    """{figure name: its row} of an existing index.md (empty if there is none)."""
+    entries = {}
+    if os.path.isfile(index):
+        with open(index) as handle:
+            lines = handle.read().splitlines()
+        for line in lines:
+            if line.startswith("| ![") and "](" in line:
+                name = line[4:line.index("](")]
+                if name in FIGURES:
+                    entries[name] = line
+    return entries

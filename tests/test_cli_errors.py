@@ -1,0 +1,60 @@
+"""Careless input: one line on stderr, exit code 2, no traceback, no file, before work."""
+
+import subprocess
+import sys
+
+import pytest
+
+
+def run(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "analysis.cli", *args], capture_output=True,
+                          text=True, cwd=cwd)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["render", "--scene", "{tmp}", "-o", "{tmp}/r.png"], "is a folder; give a scene file"),
+    (["reference", "--scene", "{tmp}", "-o", "{tmp}/r.npy"], "is a folder; give a scene file"),
+    (["analyse", "{tmp}"], "Is a directory"),
+    (["sweep", "{tmp}"], "Is a directory"),
+    (["table", "--scene", "checker-front", "-o", "{tmp}"], "-o '{tmp}' is a folder"),
+    (["render", "--scene", "checker-front", "-o", "{tmp}"], "-o '{tmp}' is a folder"),
+    (["pareto", "--scene", "checker-front", "-o", "{tmp}/p.png", "--data", "{tmp}"],
+     "--data '{tmp}' is a folder"),
+    (["samples", "jittered", "--n", "4", "-o", "{tmp}/nowhere/p.csv"], "does not exist"),
+    (["render", "--scene", "checker-front", "--resolution", "100000x100000", "-o", "{tmp}/r.png"],
+     "needs about"),
+    (["reference", "--scene", "checker-front", "--resolution", "100000x100000", "-o", "{tmp}/r.npy"],
+     "needs about"),
+    (["figures", "-o", "{tmp}/new", "--only", "foo"], "unknown figure 'foo'"),
+])
+def test_one_line_exit_2_no_file(tmp_path, args, message):
+    args = [a.format(tmp=tmp_path) for a in args]
+    before = sorted(tmp_path.rglob("*"))
+    out = run(*args)
+    assert out.returncode == 2, out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1 and "Traceback" not in out.stderr
+    assert message.format(tmp=tmp_path) in out.stderr
+    assert sorted(tmp_path.rglob("*")) == before            # nothing written, no folder made
+
+
+def test_a_bad_output_is_refused_before_any_work(tmp_path, monkeypatch):
+    """A folder as -o was found after 6 s of table work, which was then lost."""
+    import analysis.table
+    from analysis.cli import main
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("the table was computed before the output was checked")
+
+    monkeypatch.setattr(analysis.table, "error_table", no_work)
+    assert main(["table", "--scene", "checker-front", "-o", str(tmp_path)]) == 2
+
+
+def test_figures_only_keeps_the_other_rows_of_the_index(tmp_path):
+    """`figures --only X` rewrote index.md with X alone."""
+    from analysis.figures import make_figures
+
+    make_figures(tmp_path, quick=True, only=["disk-maps"], progress=False)
+    make_figures(tmp_path, quick=True, only=["gallery"], progress=False)
+    index = (tmp_path / "index.md").read_text()
+    assert "![disk-maps](disk-maps.png)" in index and "![gallery](gallery.png)" in index
+    assert index.index("![gallery]") < index.index("![disk-maps]")     # in FIGURES order
