@@ -160,8 +160,9 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
     if not spps:
         raise ValueError("spp must name at least one sample count")
     for strategy in strategies:
-        if strategy not in STRATEGIES:
-            raise ValueError(f"strategy must be one of {STRATEGIES}, got {strategy!r}")
+        if strategy not in raytrace.STRATEGIES:
+            raise ValueError(f"strategy must be one of {raytrace.STRATEGIES}, got {strategy!r} "
+                             "(adaptive rows come from adaptive=, --adaptive on the command line)")
     if samplers is None:
         names = applicable_samplers(scene, spps, strategies[0])
     else:

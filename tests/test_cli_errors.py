@@ -58,3 +58,35 @@ def test_figures_only_keeps_the_other_rows_of_the_index(tmp_path):
     index = (tmp_path / "index.md").read_text()
     assert "![disk-maps](disk-maps.png)" in index and "![gallery](gallery.png)" in index
     assert index.index("![gallery]") < index.index("![disk-maps]")     # in FIGURES order
+
+
+def test_every_option_says_what_it_does():
+    """24 options had no help text (render's --sampler/--spp/--strategy/--seed, ...)."""
+    import argparse
+
+    from analysis.cli import _build_parser
+
+    parser = _build_parser()
+    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    bare = [f"{name} {action.option_strings[-1] if action.option_strings else action.dest}"
+            for name, sub in commands.choices.items() for action in sub._actions
+            if not action.help and "-h" not in action.option_strings]
+    assert not bare
+    for name, sub in commands.choices.items():
+        assert sub.format_help()                              # every help renders
+        assert commands._choices_actions[list(commands.choices).index(name)].help, name
+
+
+def test_integrands_lists_what_integrand_options_take():
+    import analysis
+
+    out = run("integrands")
+    assert out.returncode == 0
+    assert [line.split()[0] for line in out.stdout.splitlines()] == list(analysis.INTEGRANDS)
+    assert "integrands` lists them" in " ".join(run("convergence", "--help").stdout.split())
+
+
+def test_table_strategy_errors_point_at_adaptive_rows():
+    out = run("table", "--strategy", "foo")
+    assert out.returncode == 2 and "('shuffled', 'joint', 'identity')" in out.stderr
+    assert "--adaptive" in out.stderr

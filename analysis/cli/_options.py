@@ -39,13 +39,40 @@ def add_progress(parser):
                         help="progress bar on stderr (default: only on a terminal)")
 
 
+def add_seed(parser):
+    parser.add_argument("--seed", type=int, default=0,
+                        help="seed of the SeedSequence every trial is spawned from (default: 0)")
+
+
+def add_trials(parser, default, what="independent patterns"):
+    parser.add_argument("--trials", type=int, default=default,
+                        help=f"{what} (default: %(default)s)")
+
+
+def add_format(parser, choices):
+    parser.add_argument("--format", choices=choices, default=choices[0],
+                        help="output format (default: %(default)s)")
+
+
+def add_render_options(parser, spp=16):
+    """--sampler, --spp, --strategy of the commands that render one sampler."""
+    parser.add_argument("--sampler", default="jittered",
+                        help="a name from `samplab samplers` (default: %(default)s)")
+    parser.add_argument("--spp", type=int, default=spp,
+                        help="samples per pixel (default: %(default)s)")
+    parser.add_argument("--strategy", choices=("shuffled", "joint", "identity"), default="shuffled",
+                        help="shuffled: pixel, lens, time stratified alone and paired at random "
+                        "(padding); joint: one sampler over all dimensions; identity: paired in "
+                        "index order, the correlation artefact (default: %(default)s)")
+
+
 def add_case_options(parser):
     """The options of the commands built on the error table (table, pareto)."""
     parser.add_argument("--scene", default=None, help="built-in name or scene file "
                         "(default: checker-tilted)")
     parser.add_argument("--samplers", default=None, help="comma-separated (default: all that apply)")
-    parser.add_argument("--trials", type=int, default=16)
-    parser.add_argument("--seed", type=int, default=0)
+    add_trials(parser, 16, "independent renders per case")
+    add_seed(parser)
     parser.add_argument("--strategy", default="shuffled",
                         help="shuffled, joint or identity (comma-separated for several)")
     parser.add_argument("--workers", type=int, default=None, help="processes (default: all cores)")

@@ -12,13 +12,14 @@ import json
 import sys
 import time
 
-from ._options import check_output, ints
+from ._options import add_seed, check_output, ints
 
 
 def add_commands(commands):
     con = commands.add_parser("convergence", help="RMSE against n with fitted slopes")
     source = con.add_mutually_exclusive_group(required=True)
-    source.add_argument("--integrand", help="a name from analysis.INTEGRANDS")
+    source.add_argument("--integrand", help="an integrand with an exact integral "
+                        "(`samplab integrands` lists them)")
     source.add_argument("--scene", help="a built-in scene or scene file: pixel RMSE against "
                         "its exact reference")
     con.add_argument("--samplers", default="uniform,jittered,nrooks,multijitter,cmj,sobol",
@@ -28,19 +29,32 @@ def add_commands(commands):
                      "two for integrands, 4,16,64,256 spp for scenes)")
     con.add_argument("--trials", type=int, default=None,
                      help="default: 64 for integrands, 8 for scenes")
-    con.add_argument("--seed", type=int, default=0)
+    add_seed(con)
     con.add_argument("-o", "--output", required=True, help="PNG chart")
     con.add_argument("--data", default=None, help="also write the curves and slopes (.json)")
     con.set_defaults(run=run_convergence)
 
+    listing = commands.add_parser("integrands", help="list the integrands with exact integrals")
+    listing.set_defaults(run=run_integrands)
+
     demo = commands.add_parser("demo", help="the quick tour printed by `make demo`")
     demo.add_argument("--integrand", default=None,
-                      help="instead of the scenes: a name from analysis.INTEGRANDS")
+                      help="instead of the scenes: an integrand (`samplab integrands` lists them)")
     demo.add_argument("--n", default="16,64", help="with --integrand: sample counts")
     demo.add_argument("--trials", type=int, default=None,
                       help="trials (default 16 per scene row, 2000 with --integrand)")
-    demo.add_argument("--seed", type=int, default=0)
+    add_seed(demo)
     demo.set_defaults(run=run_demo)
+
+
+def run_integrands(args):
+    from ..integrands import INTEGRANDS
+
+    width = max(map(len, INTEGRANDS))
+    for name, integrand in INTEGRANDS.items():
+        exact = "exact per trial" if integrand.exact is None else f"exact {integrand.exact:.6f}"
+        print(f"{name:<{width}}  {integrand.dim}D  {integrand.description} ({exact})")
+    return 0
 
 
 def timed_errors(sampler, n, integrand, trials, seed):

@@ -5,37 +5,38 @@ from __future__ import annotations
 import json
 
 
-from ._options import check_output, ints
+from ._options import add_format, add_seed, add_trials, check_output, ints
 
 
 def add_commands(commands):
     per = commands.add_parser("periodogram", help="pattern, mean periodogram, radial "
                               "average and anisotropy of a sampler")
-    per.add_argument("sampler")
-    per.add_argument("--n", type=int, required=True)
-    per.add_argument("--trials", type=int, default=64)
+    per.add_argument("sampler", help="a name from `samplab samplers`")
+    per.add_argument("--n", type=int, required=True, help="points per pattern")
+    add_trials(per, 64, "independent patterns averaged")
     per.add_argument("--k-max", type=int, default=None, help="default: 2 sqrt(n), at least 16")
     per.add_argument("--dims", default="0,1", help="two dimensions to project on, e.g. 0,2")
-    per.add_argument("--seed", type=int, default=0)
+    add_seed(per)
     per.add_argument("-o", "--output", required=True, help="PNG file")
     per.add_argument("--data", default=None, help="also write P, radial average, anisotropy (.npz)")
     per.set_defaults(run=run_periodogram)
 
     analyse = commands.add_parser("analyse", help="every point-set metric of a UTK, PSA or "
                                   ".npy file")
-    analyse.add_argument("file")
-    analyse.add_argument("--format", choices=("markdown", "json"), default="markdown")
+    analyse.add_argument("file", help="points: .npy (n, d) or (R, n, d), UTK or PSA text")
+    add_format(analyse, ("markdown", "json"))
     analyse.add_argument("--k-max", type=int, default=None,
                          help="periodogram frequencies (default: 6 sqrt(n), 16 .. 512)")
     analyse.set_defaults(run=run_analyse)
 
     dis = commands.add_parser("discrepancy", help="discrepancies of a sampler, mean and spread")
-    dis.add_argument("sampler")
-    dis.add_argument("--n", type=int, required=True)
-    dis.add_argument("--trials", type=int, default=32)
-    dis.add_argument("--dim", type=int, default=None)
-    dis.add_argument("--seed", type=int, default=0)
-    dis.add_argument("--format", choices=("markdown", "json"), default="markdown")
+    dis.add_argument("sampler", help="a name from `samplab samplers`")
+    dis.add_argument("--n", type=int, required=True, help="points per pattern")
+    add_trials(dis, 32)
+    dis.add_argument("--dim", type=int, default=None,
+                     help="dimensions (default: the sampler's, 2 for most, 4 for grid4d)")
+    add_seed(dis)
+    add_format(dis, ("markdown", "json"))
     dis.set_defaults(run=run_discrepancy)
 
 

@@ -17,7 +17,9 @@ def add_commands(commands):
     samples.add_argument("--dim", type=int, default=None,
                          help="dimensions (default: the sampler's, 2 for most, 4 for grid4d)")
     samples.add_argument("--seed", type=int, default=None, help="seed (default: fresh entropy)")
-    samples.add_argument("--format", choices=FORMATS, default="csv")
+    samples.add_argument("--format", choices=FORMATS, default="csv",
+                         help="csv (exact doubles), json, npy (needs -o), utk or psa "
+                         "(default: %(default)s)")
     samples.add_argument("-o", "--output", default=None, help="file (default: stdout; npy needs -o)")
     samples.set_defaults(run=run_samples)
 

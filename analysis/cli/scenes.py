@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import time
 
-from ._options import check_memory, check_suffix
+from ._options import add_render_options, add_seed, check_memory, check_suffix
 
 # bytes a pixel costs: the float64 image and, for a PNG, its clipped and 8-bit copies;
 # the reference's polygon clipping keeps a few hundred doubles per pixel alive
@@ -18,10 +18,8 @@ def add_commands(commands):
 
     ren = commands.add_parser("render", help="render a scene to PNG or .npy")
     ren.add_argument("--scene", required=True, help="built-in name or scene file (TOML)")
-    ren.add_argument("--sampler", default="jittered")
-    ren.add_argument("--spp", type=int, default=16)
-    ren.add_argument("--strategy", choices=("shuffled", "joint", "identity"), default="shuffled")
-    ren.add_argument("--seed", type=int, default=0)
+    add_render_options(ren)
+    add_seed(ren)
     ren.add_argument("--resolution", default=None, metavar="COLSxROWS",
                      help="replace the scene's resolution (the film window stays)")
     ren.add_argument("--engine", choices=("auto", "numpy", "numba"), default="auto",

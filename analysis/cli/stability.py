@@ -5,12 +5,12 @@ from __future__ import annotations
 import json
 import sys
 
-from ._options import names
+from ._options import add_format, names
 
 
 def add_commands(commands):
     stab = commands.add_parser("stability", help="every known failure mode, measured")
-    stab.add_argument("--format", choices=("markdown", "json"), default="markdown")
+    add_format(stab, ("markdown", "json"))
     stab.add_argument("--quick", action="store_true", help="fewer trials")
     stab.add_argument("--only", default=None, help="comma-separated check names")
     stab.set_defaults(run=run_stability)

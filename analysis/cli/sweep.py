@@ -11,9 +11,12 @@ from ._options import add_progress
 def add_commands(commands):
     sw = commands.add_parser("sweep", help="run a sweep file (docs/sweeps.md) locally or on Dask")
     sw.add_argument("file", help="the sweep description (TOML)")
-    sw.add_argument("--executor", choices=("local", "dask"), default="local")
+    sw.add_argument("--executor", choices=("local", "dask"), default="local",
+                    help="local: a process pool; dask: a dask.distributed cluster "
+                    "(default: %(default)s)")
     sw.add_argument("--scheduler", default=None, help="address of a dask.distributed scheduler")
-    sw.add_argument("--workers", type=int, default=None)
+    sw.add_argument("--workers", type=int, default=None,
+                    help="processes, or LocalCluster workers (default: all cores)")
     sw.add_argument("--resume", action="store_true", help="skip the cases already written")
     add_progress(sw)
     sw.set_defaults(run=run_sweep_command)

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from ._options import add_case_options, check_output, ints, names
+from ._options import (add_case_options, add_format, add_render_options, add_seed, add_trials,
+                       check_output, ints, names)
 
 
 def add_commands(commands):
@@ -10,7 +11,7 @@ def add_commands(commands):
     add_case_options(table)
     table.add_argument("--spp", default=None, help="comma-separated samples per pixel (default: "
                        "16, or the --budget of adaptive rows)")
-    table.add_argument("--format", choices=("markdown", "csv", "json"), default="markdown")
+    add_format(table, ("markdown", "csv", "json"))
     table.add_argument("--adaptive-blur", action="store_true",
                        help="add a SAMPLER+blur row per case (blur where the variance is high)")
     table.add_argument("--adaptive", default=None,
@@ -22,18 +23,18 @@ def add_commands(commands):
 
     pareto = commands.add_parser("pareto", help="RMSE against seconds per render, per sampler")
     add_case_options(pareto)
-    pareto.add_argument("--spp", default="1,4,16,64,256")
+    pareto.add_argument("--spp", default="1,4,16,64,256",
+                        help="comma-separated samples per pixel (default: %(default)s)")
     pareto.add_argument("-o", "--output", required=True, help="chart (.png)")
     pareto.add_argument("--data", default=None, help="the same data as csv")
     pareto.set_defaults(run=run_pareto)
 
     var = commands.add_parser("variance", help="mean render, variance map and adaptive blur")
-    var.add_argument("--scene", default=None)
-    var.add_argument("--sampler", default="jittered")
-    var.add_argument("--spp", type=int, default=16)
-    var.add_argument("--trials", type=int, default=16)
-    var.add_argument("--strategy", choices=("shuffled", "joint", "identity"), default="shuffled")
-    var.add_argument("--seed", type=int, default=0)
+    var.add_argument("--scene", default=None, help="built-in name or scene file "
+                     "(default: checker-tilted)")
+    add_render_options(var)
+    add_trials(var, 16, "independent renders")
+    add_seed(var)
     var.add_argument("-o", "--output", required=True, help="figure (.png)")
     var.set_defaults(run=run_variance)
 
