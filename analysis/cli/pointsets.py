@@ -63,7 +63,7 @@ def run_periodogram(args):
     mean_p = mean_periodogram(args.sampler, n, args.trials, k_max, rng=mean_seed, dims=dims, dim=dim)
     pattern = info.function(n, dim, rng=pattern_seed)[:, list(dims)]
     periodogram_figure(pattern, mean_p, f"{args.sampler}, n = {n}, {args.trials} trials, "
-                       f"dims {dims}", args.output)
+                       f"dims {dims}", args.output, dims=dims)
     if args.data:
         r, radial = radial_average(mean_p)
         _, decibels = anisotropy(mean_p)

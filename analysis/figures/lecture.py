@@ -69,8 +69,9 @@ def spectra(path, quick):
         p = mean_periodogram(name, 256, trials if name != "poisson" else 8, 32, rng=col)
         shown = p.copy()
         shown[32, 32] = np.nan
-        axes[0, col].imshow(np.nan_to_num(shown.T, nan=1.0), origin="lower",
-                            norm=LogNorm(vmin=0.01, vmax=10), extent=(-32.5, 32.5, -32.5, 32.5))
+        image = axes[0, col].imshow(np.nan_to_num(shown.T, nan=1.0), origin="lower",
+                                    norm=LogNorm(vmin=0.01, vmax=10),
+                                    extent=(-32.5, 32.5, -32.5, 32.5))
         axes[0, col].set(title=name, xlabel="$k_x$")
         axes[0, col].grid(False)
         r, radial = radial_average(p)
@@ -78,6 +79,7 @@ def spectra(path, quick):
         axes[1, col].axhline(1.0, color="grey", ls="--", lw=1)
         axes[1, col].set(xlabel="|k|", ylim=(0, 2))
     axes[0, 0].set_ylabel("$k_y$")
+    fig.colorbar(image, ax=axes[0, :], shrink=0.8, label="mean power (1: white noise)")
     axes[1, 0].set_ylabel("radial mean power")
     fig.suptitle(f"Mean periodograms of 256 points ({trials} patterns) and radial averages; "
                  "dashed: white noise")
@@ -108,7 +110,9 @@ def disk_maps(path, quick):
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.6), layout="constrained")
     k = 8
     t = np.linspace(0, 1, 60)
-    colours = plt.cm.tab20(np.arange(k * k) % 20)
+    # one colour per cell, traceable from square to disk: hue by column, lightness by row
+    from matplotlib.colors import hsv_to_rgb
+    colours = [hsv_to_rgb((i / k, 0.85, 0.35 + 0.65 * j / (k - 1))) for i in range(k) for j in range(k)]
     for ax, (name, fn) in zip(axes, (("square", lambda u: u), ("polar", polar_map),
                                      ("concentric", concentric_map))):
         for i in range(k):
@@ -119,8 +123,8 @@ def disk_maps(path, quick):
                 ax.fill(xy[:, 0], xy[:, 1], color=colours[i * k + j], lw=0.3, ec="k")
         ax.set(aspect="equal", title=name, xticks=[], yticks=[])
         ax.grid(False)
-    fig.suptitle("An 8 x 8 grid of strata carried to the lens: polar makes thin wedges, "
-                 "concentric keeps cells compact (both preserve area)")
+    fig.suptitle("An 8 x 8 grid of strata carried to the lens (hue: column, lightness: row): "
+                 "polar makes thin wedges, concentric keeps cells compact (both preserve area)")
     save(fig, path)
 
 
@@ -145,8 +149,9 @@ def pinhole_vs_lens(path, quick):
     from raytrace import reference
     from raytrace.scene import variant as _scene
 
-    pin = reference(_scene("rect-defocus", f_number=0.0)).image
-    lens = reference(_scene("rect-defocus")).image
+    size = [240, 160] if quick else [480, 320]   # at 48 x 32 the blur hides in the pixels
+    pin = reference(_scene("rect-defocus", f_number=0.0, resolution=size)).image
+    lens = reference(_scene("rect-defocus", resolution=size)).image
     _images(path, [("pinhole (R = 0)", pin, False), ("thin lens f/2, focus 1.2 m", lens, False)],
             "The rectangle world, exact references: only the near rectangle stays sharp")
 

@@ -7,8 +7,9 @@ import numpy as np
 from .style import pyplot, save
 
 
-def periodogram_figure(pattern, mean_p, title, path):
-    """Pattern, mean periodogram (log colour, DC masked), radial average, anisotropy."""
+def periodogram_figure(pattern, mean_p, title, path, dims=(0, 1)):
+    """Pattern, mean periodogram (log colour, DC masked), radial average, anisotropy;
+    ``dims`` names the two dimensions the pattern was projected on."""
     from matplotlib.colors import LogNorm
 
     from ..spectrum import anisotropy, radial_average
@@ -18,14 +19,16 @@ def periodogram_figure(pattern, mean_p, title, path):
     fig, axes = plt.subplots(1, 4, figsize=(18, 4.6), layout="constrained")
     ax = axes[0]
     ax.scatter(pattern[:, 0], pattern[:, 1], s=max(1.0, 400 / len(pattern)), c="k")
-    ax.set(xlim=(0, 1), ylim=(0, 1), aspect="equal", title="one pattern", xlabel="x", ylabel="y")
+    ax.set(xlim=(0, 1), ylim=(0, 1), aspect="equal", title="one pattern",
+           xlabel=f"dimension {dims[0]}", ylabel=f"dimension {dims[1]}")
     masked = np.ma.masked_array(mean_p.T, mask=np.zeros_like(mean_p.T, bool))
     masked.mask[k_max, k_max] = True                       # DC term P(0) = N
     positive = mean_p[mean_p > 0]
     floor = positive.min() if positive.size else 1e-3
     img = axes[1].imshow(np.ma.maximum(masked, floor), origin="lower", norm=LogNorm(),
                          extent=(-k_max - 0.5, k_max + 0.5, -k_max - 0.5, k_max + 0.5))
-    axes[1].set(title="mean periodogram (DC masked)", xlabel="$k_x$", ylabel="$k_y$")
+    axes[1].set(title="mean periodogram (DC masked)", xlabel=f"$k$ along dimension {dims[0]}",
+                ylabel=f"$k$ along dimension {dims[1]}")
     axes[1].grid(False)
     fig.colorbar(img, ax=axes[1], shrink=0.8)
     r, power = radial_average(mean_p)
@@ -48,6 +51,13 @@ def convergence_figure(result, path):
         lo, hi = curve["slope_ci"]
         ax.errorbar(curve["n"], curve["rmse"], yerr=curve["rmse_se"], marker="o", ms=4,
                     capsize=2, label=f"{spec}: slope {curve['slope']:.2f} [{lo:.2f}, {hi:.2f}]")
+    # reference slopes through the first point of the uppermost curve
+    first = max(result["samplers"].values(), key=lambda c: c["rmse"][0])
+    n = np.array([min(c["n"][0] for c in result["samplers"].values()),
+                  max(c["n"][-1] for c in result["samplers"].values())], dtype=float)
+    for slope, style in ((-0.5, ":"), (-0.75, "--"), (-1.0, "-.")):
+        ax.plot(n, first["rmse"][0] * (n / first["n"][0]) ** slope, style, color="0.55", lw=1,
+                label=f"reference: n^{slope:g}")
     subject = result.get("integrand") or f"scene {result['scene']}"
     xlabel = "samples per pixel" if "scene" in result else "samples n"
     ax.set(xscale="log", yscale="log", xlabel=xlabel, ylabel="RMSE",

@@ -1,0 +1,72 @@
+"""Each figure shows what its title claims: checked on the figure's own data (issue 17)."""
+
+import numpy as np
+import pytest
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """The matplotlib figures the drawing functions would save, kept instead."""
+    import matplotlib.pyplot as plt
+
+    import analysis.figures.lecture as lecture
+    import analysis.figures.plots as plots
+
+    kept = []
+    monkeypatch.setattr(lecture, "save", lambda fig, path: kept.append(fig))
+    monkeypatch.setattr(plots, "save", lambda fig, path: kept.append(fig))
+    yield kept
+    for fig in kept:
+        plt.close(fig)
+
+
+def test_pinhole_vs_lens_shows_the_blur(drawn):
+    """At 48 x 32 the two panels differed by at most 0.046: the claim was invisible."""
+    from analysis.figures.lecture import pinhole_vs_lens
+
+    pinhole_vs_lens("unused.png", quick=True)
+    pin, lens = (np.asarray(ax.images[0].get_array()) for ax in drawn[0].axes[:2])
+    assert pin.shape[1] >= 240 and np.abs(pin - lens).max() > 0.1     # 0.18 here
+    # the near rectangle stays sharp: somewhere both panels agree on a hard edge
+    assert np.abs(np.diff(lens, axis=1)).max() > 0.5
+
+
+def test_disk_map_cells_can_be_traced_from_square_to_disk(drawn):
+    """20 colours over 64 cells repeated every 4 columns."""
+    from analysis.figures.lecture import disk_maps
+
+    disk_maps("unused.png", quick=True)
+    for ax in drawn[0].axes:
+        colours = {tuple(np.round(p.get_facecolor(), 6)) for p in ax.patches}
+        assert len(colours) == 64, ax.get_title()
+
+
+def test_spectra_have_a_colour_bar(drawn):
+    from analysis.figures.lecture import spectra
+
+    spectra("unused.png", quick=True)
+    labels = [ax.get_ylabel() for ax in drawn[0].axes]
+    assert "mean power (1: white noise)" in labels
+
+
+def test_convergence_draws_the_reference_slopes(drawn):
+    from analysis.convergence import convergence
+    from analysis.figures.plots import convergence_figure
+
+    result = convergence("disk", ["uniform", "jittered"], [16, 64, 256], 8, rng=0)
+    convergence_figure(result, "unused.png")
+    slopes = {}
+    for line in drawn[0].axes[0].lines:
+        if line.get_label().startswith("reference"):
+            x, y = line.get_data()
+            slopes[line.get_label()] = np.log(y[-1] / y[0]) / np.log(x[-1] / x[0])
+    assert sorted(round(s, 6) for s in slopes.values()) == [-1.0, -0.75, -0.5]
+
+
+def test_periodogram_axes_name_the_projected_dimensions(drawn, tmp_path):
+    from analysis.cli import main
+
+    assert main(["periodogram", "grid4d", "--n", "16", "--trials", "2", "--dims", "0,2",
+                 "-o", str(tmp_path / "p.png")]) == 0
+    pattern = drawn[0].axes[0]
+    assert (pattern.get_xlabel(), pattern.get_ylabel()) == ("dimension 0", "dimension 2")
