@@ -66,15 +66,27 @@ def applicable_samplers(scene, spps, strategy):
     return names
 
 
+_WARM = set()          # (scene, sampler, spp, strategy) this process has rendered once
+
+
 def _trial(job):
     """One render of one case, timed with its sample generation (runs in a worker).
 
-    Returns the image, the seconds, and the rays traced per pixel.
+    Returns the image, the seconds, and the rays traced per pixel. The first render of a
+    case in a process is preceded by an untimed one of a single pixel, so one-time costs
+    (imports, caches such as the N-queens base search) stay out of the clock.
     """
+    import dataclasses
+
     import raytrace
     from raytrace.adaptive import four_corners, variance_adaptive
 
     scene, sampler, spp, strategy, seed = job
+    key = (scene.name, scene.source, sampler, spp, strategy)
+    if key not in _WARM and sampler not in ("four-corners", "variance-adaptive"):
+        one = dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=(1, 1)))
+        raytrace.render(one, sampler, spp, strategy=strategy, rng=0, workers=1)
+        _WARM.add(key)
     start = time.perf_counter()
     if sampler == "four-corners":
         result = four_corners(scene, spp)

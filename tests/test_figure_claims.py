@@ -70,3 +70,44 @@ def test_periodogram_axes_name_the_projected_dimensions(drawn, tmp_path):
                  "-o", str(tmp_path / "p.png")]) == 0
     pattern = drawn[0].axes[0]
     assert (pattern.get_xlabel(), pattern.get_ylabel()) == ("dimension 0", "dimension 2")
+
+
+def test_motion_blur_compares_the_two_time_samplers_by_rmse(drawn):
+    """Only one sampler's error was shown, with no RMSE."""
+    from analysis.figures.lecture import motion_blur
+
+    motion_blur("unused.png", quick=True)
+    axes = [ax for ax in drawn[0].axes if ax.images]
+    errors = [np.asarray(ax.images[0].get_array()) for ax in axes[1:3]]
+    rmse = [float(np.sqrt(np.mean(e ** 2))) for e in errors]
+    assert rmse[1] < rmse[0]                                 # stratified time wins
+    assert f"{rmse[0]:.3f}" in axes[1].get_title() and f"{rmse[1]:.3f}" in axes[2].get_title()
+
+
+def test_the_variance_figure_shows_what_its_title_says(drawn):
+    """The title said variance concentrates on blurred edges; it sits on every edge,
+    highest on the in-focus one, and the blur changes only the high-variance pixels."""
+    from raytrace import reference
+    from analysis.figures.lecture import variance
+
+    variance("unused.png", quick=True)
+    mean, var, blurred = (np.asarray(ax.images[0].get_array()) for ax in drawn[0].axes[:3:1]
+                          if ax.images)
+    assert "0 on flat regions" in drawn[0].get_suptitle()
+    exact = reference("rect-defocus").image
+    flat = np.zeros_like(exact, dtype=bool)
+    flat[1:-1, 1:-1] = (np.abs(np.diff(exact, 2, axis=0))[:, 1:-1] < 1e-12) & \
+        (np.abs(np.diff(exact, 2, axis=1))[1:-1] < 1e-12)
+    assert np.all(var[flat] < 1e-12) and var[~flat].max() > 0
+    changed = np.abs(blurred - mean) > 1e-12
+    assert changed.any() and var[changed].min() >= np.quantile(var, 0.75) - 1e-15
+
+
+def test_pareto_points_carry_their_samples_per_pixel(drawn):
+    from analysis.figures.plots import pareto_figure
+    from analysis.table import error_table
+
+    result = error_table("checker-front", ["uniform", "jittered"], [1, 4], 2, seed=0, workers=1)
+    pareto_figure(result, "unused.png")
+    labels = sorted(t.get_text() for t in drawn[0].axes[0].texts)
+    assert labels == ["1", "1", "4", "4"]

@@ -179,9 +179,12 @@ def motion_blur(path, quick):
     ref = reference(scene).image
     uni = render(scene, "uniform", 4, rng=2)
     jit = render(scene, "jittered", 4, rng=2)
-    _images(path, [("exact", ref, False), ("uniform time, 4 spp", uni, False),
-                   ("stratified time, 4 spp", jit, False), ("its error", jit - ref, True)],
-            "Motion blur: a rectangle sliding during the shutter, time stratified on its own")
+    rmse_uni, rmse_jit = (float(np.sqrt(np.mean((image - ref) ** 2))) for image in (uni, jit))
+    _images(path, [("exact", ref, False),
+                   (f"uniform time, 4 spp: error, RMSE {rmse_uni:.3f}", uni - ref, True),
+                   (f"stratified time, 4 spp: error, RMSE {rmse_jit:.3f}", jit - ref, True)],
+            f"Motion blur, a rectangle sliding during the shutter: stratifying time on its own "
+            f"cuts the RMSE {rmse_uni / rmse_jit:.1f}x against uniform time")
 
 
 def error_table_figure(path, quick):
@@ -230,8 +233,8 @@ def variance(path, quick):
 
     mean, var = variance_map("rect-defocus", "jittered", 16, 8 if quick else 32, rng=0)
     variance_figure(mean, var, adaptive_blur(mean, var),
-                    "rect-defocus, jittered 16 spp: variance concentrates on blurred edges; "
-                    "the adaptive blur smooths only there", path)
+                    "rect-defocus, jittered 16 spp: the variance is 0 on flat regions and sits on "
+                    "the edges; the adaptive blur changes only the high-variance pixels", path)
 
 
 def adaptive(path, quick):

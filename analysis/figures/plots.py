@@ -84,13 +84,18 @@ def pareto_figure(result, path):
     rows = result["rows"]
     for name in dict.fromkeys(r["sampler"] for r in rows):
         mine = [r for r in rows if r["sampler"] == name]
-        ax.plot([r["seconds"] for r in mine], [r["rmse"] for r in mine], "o-", ms=4, label=name)
+        line, = ax.plot([r["seconds"] for r in mine], [r["rmse"] for r in mine], "o-", ms=4,
+                        label=name)
+        for r in mine:                        # each point's samples per pixel
+            ax.annotate(f"{r['spp']:g}", (r["seconds"], r["rmse"]), textcoords="offset points",
+                        xytext=(4, 3), fontsize=8, color=line.get_color())
     points = [(r["seconds"], r["rmse"]) for r in rows]
     front = pareto_frontier(points)
     ax.plot([points[i][0] for i in front], [points[i][1] for i in front], "k--", lw=1.5,
             label="Pareto frontier", zorder=0)
     ax.set(xscale="log", yscale="log", xlabel="seconds per render", ylabel="RMSE",
-           title=f"{result['scene']}: {result['arguments']['trials']} trials per point")
+           title=f"{result['scene']}: {result['arguments']['trials']} trials per point, "
+                 "labels: samples per pixel")
     ax.legend(ncol=2)
     save(fig, path)
 
