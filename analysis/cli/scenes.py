@@ -7,8 +7,9 @@ import time
 
 from ._options import add_render_options, add_seed, check_memory, check_suffix
 
-# bytes a pixel costs: the float64 image and, for a PNG, its clipped and 8-bit copies;
-# the reference's polygon clipping keeps a few hundred doubles per pixel alive
+# bytes a pixel costs: the float64 image and, for a PNG, one scaled copy and the 8-bit
+# one, with room for the encoder; the reference's polygon clipping keeps a few hundred
+# doubles per pixel alive
 RENDER_BYTES, REFERENCE_BYTES = 32, 4096
 
 
@@ -58,8 +59,12 @@ def write_image(path, image):
             np.save(tmp, image)
         else:
             from skimage import io
-            io.imsave(tmp, np.round(np.clip(image, 0, 1) * 255).astype(np.uint8),
-                      check_contrast=False)
+            # one float copy, scaled and rounded in place: a 20000 x 20000 render's PNG
+            # must not need three times the image in memory
+            scaled = np.clip(image, 0, 1)
+            scaled *= 255
+            np.round(scaled, out=scaled)
+            io.imsave(tmp, scaled.astype(np.uint8), check_contrast=False)
 
 
 def run_render(args):
