@@ -90,3 +90,13 @@ def test_table_strategy_errors_point_at_adaptive_rows():
     out = run("table", "--strategy", "foo")
     assert out.returncode == 2 and "('shuffled', 'joint', 'identity')" in out.stderr
     assert "--adaptive" in out.stderr
+
+
+def test_counts_of_one_are_singular(tmp_path):
+    """"wrote 1 figures", "1 realisations"."""
+    out = run("figures", "-o", str(tmp_path / "f"), "--only", "disk-maps", "--quick", "--no-progress")
+    assert out.returncode == 0 and "wrote 1 figure and index.md" in out.stdout
+    assert run("samples", "jittered", "--n", "64", "--seed", "1", "--format", "utk",
+               "-o", str(tmp_path / "p.txt")).returncode == 0
+    out = run("analyse", str(tmp_path / "p.txt"))
+    assert out.returncode == 0 and ": 1 realisation of 64 points" in out.stdout

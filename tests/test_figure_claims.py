@@ -111,3 +111,63 @@ def test_pareto_points_carry_their_samples_per_pixel(drawn):
     pareto_figure(result, "unused.png")
     labels = sorted(t.get_text() for t in drawn[0].axes[0].texts)
     assert labels == ["1", "1", "4", "4"]
+
+
+def test_the_gallery_shows_the_strata_each_sampler_guarantees(drawn):
+    import samplers
+    from analysis.figures.lecture import gallery
+
+    gallery("unused.png", quick=True)
+    titles = [ax.get_title() for ax in drawn[0].axes]
+    jittered = drawn[0].axes[titles.index("jittered")]        # the n = 16 panel
+    points = jittered.collections[0].get_offsets()
+    a, b = samplers.balanced_factors(16, 2)
+    cells = {(int(x * a), int(y * b)) for x, y in points}
+    assert len(points) == 16 and len(cells) == 16              # one point per stratum
+    assert len(jittered.lines) == (a - 1) + (b - 1)            # and the strata drawn
+
+
+def test_nrooks_identity_pairing_puts_samples_on_the_diagonal(drawn):
+    from analysis.figures.lecture import nrooks_shuffle
+
+    nrooks_shuffle("unused.png", quick=True)
+    r = [np.corrcoef(*ax.collections[0].get_offsets().T)[0, 1] for ax in drawn[0].axes[:2]]
+    assert r[0] > 0.95 and abs(r[1]) < 0.2
+
+
+def test_the_correlation_artefact_leaves_structured_error(drawn):
+    """Identity pairing's error is structured: neighbouring pixels' errors correlate."""
+    from analysis.figures.lecture import correlation_artefact
+    from analysis.metrics import lag1_autocorrelation
+
+    correlation_artefact("unused.png", quick=True)
+    axes = [ax for ax in drawn[0].axes if ax.images]
+    identity, shuffled = (np.asarray(axes[i].images[0].get_array()) for i in (1, 3))
+    assert lag1_autocorrelation(identity) > lag1_autocorrelation(shuffled) + 0.1
+
+
+def test_the_error_table_shows_nrooks_helping_axis_aligned_edges_more(drawn):
+    from analysis.figures.lecture import error_table_figure
+
+    error_table_figure("unused.png", quick=True)
+    ax = drawn[0].axes[0]
+    names = [t.get_text() for t in ax.get_xticklabels()]
+    from matplotlib.container import BarContainer
+    front, tilted = [c for c in ax.containers if isinstance(c, BarContainer)]
+    i = names.index("nrooks")
+    assert front.patches[i].get_height() < tilted.patches[i].get_height()
+    j = names.index("jittered")
+    assert front.patches[j].get_height() < 1 and tilted.patches[j].get_height() < 1
+
+
+def test_adaptive_effort_goes_to_the_edges(drawn):
+    from analysis.figures.lecture import adaptive
+
+    adaptive("unused.png", quick=True)
+    depth = np.asarray(drawn[0].axes[0].images[0].get_array())          # the render
+    splits = np.asarray(drawn[0].axes[1].images[0].get_array())
+    assert splits.max() > splits.min()                  # effort varies across the screen
+    edges = np.zeros_like(depth, dtype=bool)
+    edges[:, 1:] |= np.abs(np.diff(depth, axis=1)) > 0.05
+    edges[1:, :] |= np.abs(np.diff(depth, axis=0)) > 0.05
+    assert splits[edges].mean() > splits[~edges].mean()

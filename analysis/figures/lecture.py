@@ -266,7 +266,7 @@ FIGURES = {
     "disk-maps": (disk_maps, "a stratified grid through the polar and concentric maps"),
     "pinhole-vs-lens": (pinhole_vs_lens, "pinhole against thin lens on the rectangle world"),
     "correlation-artefact": (correlation_artefact, "identity vs shuffled pairing, with errors"),
-    "motion-blur": (motion_blur, "motion blur with stratified time"),
+    "motion-blur": (motion_blur, "motion blur: uniform against stratified time, errors and RMSE"),
     "error-table": (error_table_figure, "the error table as a bar chart, both boards"),
     "convergence": (convergence_figure, "RMSE against n on the disk integrand, with slopes"),
     "pareto": (pareto, "RMSE against seconds per render, Pareto frontier"),
