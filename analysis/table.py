@@ -66,7 +66,7 @@ def applicable_samplers(scene, spps, strategy):
     return names
 
 
-_WARM = set()          # (scene, sampler, spp, strategy) this process has rendered once
+_WARM = set()          # the cases (scene, sampler, spp, strategy) this process has warmed up
 
 
 def _trial(job):
