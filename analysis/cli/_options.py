@@ -22,15 +22,9 @@ def ints(text):
     return values
 
 
-def check_output(path, suffix, option):
-    """ValueError unless ``path`` (if given) names a ``suffix`` file."""
-    if path is not None and not path.lower().endswith(suffix):
-        raise ValueError(f"{option} must name a {suffix} file, got {path!r}")
-
-
 def check_suffix(path, allowed, option):
-    """ValueError unless ``path`` ends in one of ``allowed``."""
-    if not any(path.lower().endswith(s) for s in allowed):
+    """ValueError unless ``path`` (None: not given, fine) ends in one of ``allowed``."""
+    if path is not None and not any(path.lower().endswith(s) for s in allowed):
         raise ValueError(f"{option} must end in {' or '.join(allowed)}, got {path!r}")
 
 

@@ -12,7 +12,7 @@ import json
 import sys
 import time
 
-from ._options import add_seed, check_output, ints
+from ._options import add_seed, check_suffix, ints
 
 
 def add_commands(commands):
@@ -146,8 +146,8 @@ def run_convergence(args):
     from ..convergence import DEFAULT_COUNTS, convergence
     from ..figures.plots import convergence_figure
 
-    check_output(args.output, ".png", "-o")
-    check_output(args.data, ".json", "--data")
+    check_suffix(args.output, (".png",), "-o")
+    check_suffix(args.data, (".json",), "--data")
     specs = [s for s in args.samplers.split(",") if s]
     if args.scene is not None:
         from ..convergence import DEFAULT_SCENE_COUNTS, scene_convergence

@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 
 
-from ._options import add_format, add_seed, add_trials, check_output, ints
+from ._options import add_format, add_seed, add_trials, check_suffix, ints
 
 
 def add_commands(commands):
@@ -50,8 +50,8 @@ def run_periodogram(args):
     from ..figures.plots import periodogram_figure
     from ..spectrum import anisotropy, mean_periodogram, radial_average
 
-    check_output(args.output, ".png", "-o")
-    check_output(args.data, ".npz", "--data")
+    check_suffix(args.output, (".png",), "-o")
+    check_suffix(args.data, (".npz",), "--data")
     info = samplers.info(args.sampler)
     n = check_int(args.n, "--n")
     check_int(args.trials, "--trials")

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ._options import (add_case_options, add_format, add_render_options, add_seed, add_trials,
-                       check_output, ints, names)
+                       check_suffix, ints, names)
 
 
 def add_commands(commands):
@@ -64,8 +64,8 @@ def run_pareto(args):
     from ..figures.plots import pareto_figure
     from ..report import to_csv
 
-    check_output(args.output, ".png", "-o")
-    check_output(args.data, ".csv", "--data")
+    check_suffix(args.output, (".png",), "-o")
+    check_suffix(args.data, (".csv",), "--data")
     result = _table(args, ints(args.spp))
     pareto_figure(result, args.output)
     if args.data:
@@ -79,7 +79,7 @@ def run_variance(args):
     from ..table import DEFAULT_SCENE
     from ..variance import adaptive_blur, variance_map
 
-    check_output(args.output, ".png", "-o")
+    check_suffix(args.output, (".png",), "-o")
     scene = args.scene or DEFAULT_SCENE
     mean, variance = variance_map(scene, args.sampler, args.spp, args.trials,
                                   strategy=args.strategy, rng=args.seed)
