@@ -6,6 +6,7 @@ from functools import lru_cache
 import itertools
 import math
 import warnings
+from pathlib import Path
 
 import numpy as np
 
@@ -14,8 +15,30 @@ from ._validate import as_generator, check_batch, check_int, finish
 _TWO32 = 2.0**32
 
 
-@lru_cache(maxsize=64)
+# scipy's direction numbers for the first 32 dimensions and 24 bits (n up to 2**24),
+# shipped so that a render need not import scipy.stats (~0.5 s); made once by
+# scipy_direction_numbers(32, 24) and tested equal to it
+_TABLE = Path(__file__).with_name("data") / "sobol_directions.npy"
+_TABLE_DIMS, _TABLE_BITS = 32, 24
+
+
+@lru_cache(maxsize=None)
+def _direction_table() -> np.ndarray:
+    table = np.load(_TABLE)
+    table.setflags(write=False)
+    return table
+
+
 def _sobol_direction_numbers(dim: int, bits: int) -> np.ndarray:
+    """scipy's first ``bits`` Sobol direction numbers per dimension, uint32 (dim, bits):
+    from the shipped table where it reaches, else from scipy."""
+    if dim <= _TABLE_DIMS and bits <= _TABLE_BITS:
+        return _direction_table()[:dim, :bits]
+    return scipy_direction_numbers(dim, bits)
+
+
+@lru_cache(maxsize=64)
+def scipy_direction_numbers(dim: int, bits: int) -> np.ndarray:
     """scipy's first ``bits`` Sobol direction numbers per dimension, uint32 (dim, bits).
 
     scipy emits points in Gray-code order, x_j = XOR of v_k over the set bits of

@@ -45,3 +45,26 @@ def test_smooth_integrand_variance_falls_like_n_to_the_minus_three():
     owen = result["samplers"]["sobol-owen"]
     assert -1.7 < owen["slope"] < -1.25
     assert owen["slope_ci"][1] < result["samplers"]["jittered"]["slope_ci"][0]
+
+
+def test_the_shipped_sobol_table_is_scipys():
+    """samplers/data/sobol_directions.npy spares a render the scipy.stats import; it must
+    hold exactly scipy's direction numbers."""
+    import samplers._qmc as qmc
+
+    table = qmc._direction_table()
+    assert table.shape == (qmc._TABLE_DIMS, qmc._TABLE_BITS) and table.dtype == np.uint32
+    assert np.array_equal(table, qmc.scipy_direction_numbers(qmc._TABLE_DIMS, qmc._TABLE_BITS))
+    # beyond the table, scipy itself
+    assert np.array_equal(qmc._sobol_direction_numbers(40, 6), qmc.scipy_direction_numbers(40, 6))
+
+
+def test_an_owen_sobol_render_does_not_import_scipy_stats():
+    import subprocess
+    import sys
+
+    code = ("import sys, raytrace; raytrace.render('rect-defocus', 'sobol-owen', 4, rng=0); "
+            "raytrace.render('rect-defocus', 'pmj02', 4, rng=0); "
+            "print('scipy.stats' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.stdout.strip() == "False", out.stderr
