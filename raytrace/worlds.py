@@ -59,10 +59,19 @@ def shade_checkerboard(world, origins, directions, times=None):
     return np.where(hit, value, world.background)
 
 
+def rectangle_normal(half_u, half_v):
+    """half_u x half_v with components below 1e-14 of its length set to 0, as
+    `ThinLensCamera.vector_to_camera` does for vectors: a rectangle whose plane holds the
+    eye keeps c . n = 0 in camera space (hit by no ray), not a rounding residue."""
+    n = np.cross(half_u, half_v)
+    n[np.abs(n) <= 1e-14 * np.linalg.norm(n)] = 0.0
+    return n
+
+
 def rectangle_frame(rect):
     """(n, hu, hv): the normal half_u x half_v and the half-edges scaled by 1 / |h|^2,
     so that (p - c).hu is a hit's local coordinate in [-1, 1]."""
-    n = np.cross(rect.half_u, rect.half_v)
+    n = rectangle_normal(rect.half_u, rect.half_v)
     return n, rect.half_u / (rect.half_u @ rect.half_u), rect.half_v / (rect.half_v @ rect.half_v)
 
 

@@ -314,3 +314,21 @@ def test_coplanar_rectangles_follow_the_listing_order_in_every_engine_and_route(
         rect([0, 0, 0.3], [-0.75, 0, 0.015], [0, 0.34765625, 0], 0.0)]}}
     ref = check_within_bound(tilted)
     assert ref.method == "exact-rectangles-polygon" and np.all(ref.image == 1.0)
+
+
+def test_a_rectangle_in_a_plane_through_the_eye_is_seen_by_no_ray():
+    """Found by SAMPLAB_SLOW: the cross product of the camera-space half-edges left a
+    1e-17 residue, so the tracers and the polygon route saw it in half the film."""
+    from raytrace import render
+
+    data = {"camera": {"look_from": [0, 0, 0], "look_at": [0, 1, 1], "up": [1, 0.5, 1.3],
+                       "focal_length_mm": 18.0, "film_window_mm": [-4, -4, 4, 4],
+                       "resolution": [2, 2], "film_distance_mm": 18.0},
+            "world": {"kind": "rectangles", "background": 1.0, "rectangles": [{
+                "center": [0.0, 0.21213203435596423, 0.21213203435596423],
+                "half_u": [0.0, 0.0, 0.5], "half_v": [0.0, 0.5590169943749475, 0.0],
+                "value": 0.0}]}}
+    ref = check_within_bound(data)
+    assert ref.exact and np.all(ref.image == 1.0)
+    for engine in ("numpy", "numba"):
+        assert np.all(render(scene_from_dict(data), "jittered", 16, rng=0, engine=engine) == 1.0)

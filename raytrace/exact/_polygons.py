@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry import clip_convex, polygon_area
-from ..worlds import DEPTH_TIE
+from ..worlds import DEPTH_TIE, rectangle_normal
 from ._board import _pixel_polygons
 from ._result import Reference
 
@@ -39,7 +39,7 @@ def film_halfplanes(camera, world, time):
     for rect in world.rectangles:
         c = camera.to_camera(rect.center + time * rect.velocity)
         hu, hv = camera.vector_to_camera(rect.half_u), camera.vector_to_camera(rect.half_v)
-        n = np.cross(hu, hv)
+        n = rectangle_normal(hu, hv)
         cn = c @ n
         if cn == 0.0:
             out.append(None)                  # edge-on through the eye: hit by no ray
