@@ -328,7 +328,13 @@ def test_a_rectangle_in_a_plane_through_the_eye_is_seen_by_no_ray():
                 "center": [0.0, 0.21213203435596423, 0.21213203435596423],
                 "half_u": [0.0, 0.0, 0.5], "half_v": [0.0, 0.5590169943749475, 0.0],
                 "value": 0.0}]}}
-    ref = check_within_bound(data)
-    assert ref.exact and np.all(ref.image == 1.0)
-    for engine in ("numpy", "numba"):
-        assert np.all(render(scene_from_dict(data), "jittered", 16, rng=0, engine=engine) == 1.0)
+    tilted = {**data, "camera": {**data["camera"], "look_at": [0, 1, 0], "up": [1, 0, 1]},
+              "world": {**data["world"], "rectangles": [{
+                  "center": [0.0, 0.3, 0.09], "half_u": [0.0, 0.0, -0.5],
+                  "half_v": [0.0, 0.5, 0.0], "value": 0.0}]}}
+    for case in (data, tilted):
+        ref = check_within_bound(case)
+        assert ref.exact and np.all(ref.image == 1.0)
+        for engine in ("numpy", "numba"):
+            image = render(scene_from_dict(case), "jittered", 16, rng=0, engine=engine)
+            assert np.all(image == 1.0), engine

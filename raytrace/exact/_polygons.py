@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..geometry import clip_convex, polygon_area
-from ..worlds import DEPTH_TIE, rectangle_normal
+from ..worlds import DEPTH_TIE, edge_on_through_eye, rectangle_normal
 from ._board import _pixel_polygons
 from ._result import Reference
 
@@ -37,6 +37,9 @@ def film_halfplanes(camera, world, time):
     d1 = camera.film_distance_m
     out = []
     for rect in world.rectangles:
+        if edge_on_through_eye(rect, camera.eye):
+            out.append(None)                  # exactly edge-on: hit by no ray from the eye
+            continue
         c = camera.to_camera(rect.center + time * rect.velocity)
         hu, hv = camera.vector_to_camera(rect.half_u), camera.vector_to_camera(rect.half_v)
         n = rectangle_normal(hu, hv)
