@@ -34,15 +34,18 @@ def world_in_camera(world, camera):
             replace(r, center=camera.to_camera(r.center), half_u=camera.vector_to_camera(r.half_u),
                     half_v=camera.vector_to_camera(r.half_v),
                     velocity=camera.vector_to_camera(r.velocity) if np.any(r.velocity) else r.velocity)
-            for r in world.rectangles if not (camera.pinhole and edge_on_through_eye(r, camera.eye))))
+            for r in world.rectangles
+            if not (camera.pinhole and edge_on_through_eye(r, camera.eye, camera.spec.shutter))))
     return world
 
 
-def edge_on_through_eye(rect, eye):
-    """Whether the rectangle's plane holds ``eye`` at every time (exactly, in world
-    coordinates): then no ray from the eye meets it, and camera-space rounding must not
-    make it visible."""
+def edge_on_through_eye(rect, eye, shutter):
+    """Whether the rectangle's plane holds ``eye`` whenever the shutter is open (exactly,
+    in world coordinates): then no ray from the eye meets it, and camera-space rounding
+    must not make it visible."""
     n = np.cross(rect.half_u, rect.half_v)
+    if shutter[1] == shutter[0]:
+        return (rect.center + shutter[0] * rect.velocity - eye) @ n == 0.0
     return (rect.center - eye) @ n == 0.0 and rect.velocity @ n == 0.0
 
 

@@ -130,11 +130,29 @@ def rectangle_worlds(draw, lens=True):
                                      "rectangles": rects}}
 
 
+def _edge_on(data):
+    """Whether a rectangle's plane passes within rounding of a pinhole: whether a ray
+    meets it is then decided by the last bit of a dot product, differently in the tracer,
+    the references and the oracle (the exact case, 0 to the bit, is a fixed test)."""
+    cam = data["camera"]
+    if cam.get("f_number", 0) or cam.get("aperture_radius_mm", 0) or data["world"]["kind"] != "rectangles":
+        return False
+    eye = np.asarray(cam["look_from"], float)
+    for rect in data["world"]["rectangles"]:
+        n = np.cross(rect["half_u"], rect["half_v"])
+        offset = np.asarray(rect["center"], float) - eye
+        if abs(offset @ n) <= 1e-9 * np.linalg.norm(offset) * np.linalg.norm(n):
+            return True
+    return False
+
+
 def check_within_bound(data, side=24, replicates=32):
     """The reference of ``data`` against the oracle; returns the reference."""
     try:
         scene = scene_from_dict(data)
     except ValueError:
+        assume(False)
+    if _edge_on(data):
         assume(False)
     ref = reference(scene)
     mean, se = integrate(data, side, replicates)
@@ -333,8 +351,9 @@ def test_a_rectangle_in_a_plane_through_the_eye_is_seen_by_no_ray():
                   "center": [0.0, 0.3, 0.09], "half_u": [0.0, 0.0, -0.5],
                   "half_v": [0.0, 0.5, 0.0], "value": 0.0}]}}
     for case in (data, tilted):
-        ref = check_within_bound(case)
+        ref = reference(scene_from_dict(case))
         assert ref.exact and np.all(ref.image == 1.0)
+        assert np.all(integrate(case, 8, 4)[0] == 1.0)           # the oracle agrees
         for engine in ("numpy", "numba"):
             image = render(scene_from_dict(case), "jittered", 16, rng=0, engine=engine)
             assert np.all(image == 1.0), engine

@@ -37,7 +37,7 @@ def film_halfplanes(camera, world, time):
     d1 = camera.film_distance_m
     out = []
     for rect in world.rectangles:
-        if edge_on_through_eye(rect, camera.eye):
+        if edge_on_through_eye(rect, camera.eye, (time, time)):
             out.append(None)                  # exactly edge-on: hit by no ray from the eye
             continue
         c = camera.to_camera(rect.center + time * rect.velocity)
