@@ -7,10 +7,10 @@ import time
 
 from ._options import add_render_options, add_seed, check_memory, check_suffix
 
-# bytes a pixel costs: the float64 image and, for a PNG, one scaled copy and the 8-bit
-# one, with room for the encoder; the reference's polygon clipping keeps a few hundred
-# doubles per pixel alive
-RENDER_BYTES, REFERENCE_BYTES = 32, 4096
+# bytes a pixel costs, about twice what was measured (peak RSS): a 20000 x 20000 PNG
+# render peaked at 6.8 GB (17 bytes a pixel); the checker-pinhole reference at 210 MB
+# for 256 x 256 and 389 MB for 512 x 512 (0.9 KB a pixel)
+RENDER_BYTES, REFERENCE_BYTES = 32, 2048
 
 
 def add_commands(commands):

@@ -97,7 +97,7 @@ def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND, c
     if compiled:
         covered_value, covered_area = sum_checks_compiled(camera, board, near_poly, near_count)
     else:
-        lo, cells, pairs = footprint_cells(camera, board, near_poly, near_count, finite)
+        lo, cells, pairs = footprint_cells(camera, board, near_poly, near_count)
         covered_value, covered_area = sum_checks(camera, board, near_poly, near_count, lo, cells, pairs)
     area_far = np.maximum(area_hit - area_near, 0.0)
     # beyond the truncation depth: a finite board shows background, an infinite one is

@@ -13,7 +13,7 @@ from ..geometry import clip_convex, polygon_area
 from ._board import _eye_frame, _film_to_plane, _plane_to_film
 
 
-def footprint_cells(camera, world, poly, count, finite):
+def footprint_cells(camera, world, poly, count):
     """Each footprint's bounding box in checks: (lo (P, 2), cells (P, 2), pairs (P,))."""
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         ab = _film_to_plane(camera, world, poly)
@@ -23,7 +23,7 @@ def footprint_cells(camera, world, poly, count, finite):
     hi = np.floor(np.where(used, ab, -np.inf).max(axis=1) + lattice)
     empty = count < 3
     lo[empty], hi[empty] = 0, -1
-    if finite:
+    if world.finite:
         amin, amax, bmin, bmax = world.limits
         lo = np.maximum(lo, np.floor(np.array([amin, bmin]) + lattice))
         hi = np.minimum(hi, np.ceil(np.array([amax, bmax]) + lattice) - 1)

@@ -84,7 +84,7 @@ def horizon_depths(camera, world, hit_poly, hit_count, film_normal, film_offset,
         h = np.maximum(ladder[np.minimum(first, cap)], deepest)
         poly, count = clip_convex(hit_poly, hit_count, film_normal, film_offset - h)
         pairs = (touched_checks(camera, world, poly, count) if compiled
-                 else footprint_cells(camera, world, poly, count, False)[2].sum())
+                 else footprint_cells(camera, world, poly, count)[2].sum())
         if pairs <= pair_budget:
             break
     return h
