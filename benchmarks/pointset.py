@@ -3,8 +3,9 @@
 - PCF of 4096 and 65,536 points (samplab's cKDTree counts) against an O(N^2) numpy
   pair-distance histogram (4096 points only: 65,536 would need 17 GB);
 - exact periodogram against the direct sum (see benchmarks/spectrum.py for the full one);
-- L2-star discrepancy of 65,536 points: scipy.stats.qmc.discrepancy is what samplab
-  calls, timed directly;
+- L2-star discrepancy of 65,536 points (samplab's sort-and-Fenwick form) against
+  scipy.stats.qmc.discrepancy's pairwise sum, and the exact star discrepancy of
+  65,536 points (target < 10 s) with its peak memory;
 - sobol-owen and pmj02, 65,536 points (UTK's pmj02: 138 s, 1.1 GB, issue 9);
 - PSA's effective Nyquist and oscillation of 4096 points (periodogram to 6 sqrt(N)).
 Run:
@@ -44,9 +45,19 @@ def main():
     t_brute = best_of(brute, repeats=1)
     t_ours = best_of(lambda: pair_correlation(pts, bins=200))
     print(f"O(N^2) numpy PCF of 4096 points: {t_brute:.2f} s ({t_brute / t_ours:.0f}x samplab's)")
+    from analysis.discrepancy import l2_star_discrepancy, star_discrepancy_2d
     big = samplers.sobol(65536, rng=0)
-    t = best_of(lambda: qmc.discrepancy(big, method="L2-star"), repeats=1)
-    print(f"L2-star discrepancy of 65536 points (scipy, which samplab wraps): {t:.2f} s")
+    l2_star_discrepancy(big[:8]), star_discrepancy_2d(big[:8])        # compile
+    t_ours = best_of(lambda: l2_star_discrepancy(big))
+    t_scipy = best_of(lambda: qmc.discrepancy(big, method="L2-star"), repeats=1)
+    print(f"L2-star discrepancy of 65536 points: samplab {t_ours:.3f} s, scipy {t_scipy:.2f} s "
+          f"({t_scipy / t_ours:.0f}x; target < 1 s), difference "
+          f"{abs(l2_star_discrepancy(big) - qmc.discrepancy(big, method='L2-star')):.1e}")
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    t = best_of(lambda: star_discrepancy_2d(big), repeats=1)
+    grown = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before, 0) / 2**10
+    print(f"exact star discrepancy of 65536 points: {t:.2f} s (target < 10 s), peak RSS grew "
+          f"{grown:.0f} MB (the rank grid took 32 GB)")
     t = best_of(lambda: samplers.sobol_owen(65536, rng=0))
     print(f"sobol-owen 65536 points: {t * 1e3:.1f} ms")
     t = best_of(lambda: samplers.pmj02(65536, rng=0))
