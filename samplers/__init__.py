@@ -15,6 +15,7 @@ from ._factor import balanced_factors
 from ._groups import PAIRINGS, random_orders, stratified_groups
 from ._integers import fair_integers, modulo_counts
 from ._nqueens import nqueens, nqueens_base
+from ._oa import bose_array, oa, oa_jittered
 from ._owen import nested_uniform_scramble, sobol_owen
 from ._pmj import pmj02
 from ._qmc import halton, poisson, sobol
@@ -28,6 +29,6 @@ __all__ = [
     "balanced_factors", "check_batch", "check_int", "cmj", "concentric_map", "disk_map",
     "fair_integers", "get", "grid4d", "halton", "info", "jittered", "modulo_counts",
     "multijitter", "naive_map", "names", "nqueens", "nqueens_base",
-    "nested_uniform_scramble", "nrooks", "pmj02", "poisson", "polar_map", "random_orders",
+    "nested_uniform_scramble", "nrooks", "oa", "oa_jittered", "bose_array", "pmj02", "poisson", "polar_map", "random_orders",
     "register", "sobol", "sobol_owen", "stratified_groups", "uniform", "unregister",
 ]

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 from ._cmj import cmj
 from ._nqueens import nqueens
+from ._oa import OA_FORM, OA_JITTERED_FORM, oa, oa_accepts, oa_jittered
 from ._owen import SOBOL_OWEN_FORM, sobol_owen
 from ._pmj import PMJ02_FORM, pmj02
 from ._qmc import halton, poisson, sobol
@@ -20,7 +22,9 @@ class SamplerInfo:
     ``dims`` is the tuple of allowed dimensions (``None``: any); ``unbiased`` says
     whether every point is uniformly distributed, so pixel estimates are unbiased;
     ``compiled`` is the sampler's `CompiledForm` (its draws and the routine that
-    builds points from them), or None where only the numpy function exists.
+    builds points from them), or None where only the numpy function exists;
+    ``sizes`` says which point counts it takes (a predicate of n; None: every n >= 1),
+    read through `accepts`.
     """
 
     name: str
@@ -31,13 +35,18 @@ class SamplerInfo:
     dims: tuple[int, ...] | None = None
     unbiased: bool = True
     compiled: CompiledForm | None = None
+    sizes: Callable[[int], bool] | None = None
+
+    def accepts(self, n: int) -> bool:
+        """Whether the sampler takes ``n`` points (an int >= 1)."""
+        return n >= 1 and (self.sizes is None or bool(self.sizes(n)))
 
 
 _REGISTRY: dict[str, SamplerInfo] = {}
 
 
 def register(name, function, *, summary="", reference="", default_dim=2, dims=None,
-             unbiased=True, compiled=None, replace=False):
+             unbiased=True, compiled=None, sizes=None, replace=False):
     """Register ``function(n, dim=2, *, rng=None, batch=None)`` under ``name``.
 
     ``compiled``, a `CompiledForm`, lets compiled consumers (the renderer's numba
@@ -58,12 +67,14 @@ def register(name, function, *, summary="", reference="", default_dim=2, dims=No
         raise ValueError(f"name must be a non-empty string without spaces or commas, got {name!r}")
     if not callable(function):
         raise TypeError(f"function must be callable, got {function!r}")
+    if sizes is not None and not callable(sizes):
+        raise TypeError(f"sizes must be a predicate of n or None, got {sizes!r}")
     if compiled is not None and not isinstance(compiled, CompiledForm):
         raise TypeError(f"compiled must be a samplers.CompiledForm or None, got {compiled!r}")
     if name in _REGISTRY and not replace:
         raise ValueError(f"a sampler named {name!r} is already registered; pass replace=True")
     _REGISTRY[name] = SamplerInfo(name, function, summary, reference, default_dim,
-                                  None if dims is None else tuple(dims), unbiased, compiled)
+                                  None if dims is None else tuple(dims), unbiased, compiled, sizes)
 
 
 def unregister(name):
@@ -91,7 +102,8 @@ def names() -> list[str]:
 
 
 _FORMS = {"uniform": UNIFORM_FORM, "jittered": JITTERED_FORM, "sobol-owen": SOBOL_OWEN_FORM,
-          "pmj02": PMJ02_FORM}
+          "pmj02": PMJ02_FORM, "oa": OA_FORM, "oa-jittered": OA_JITTERED_FORM}
+_SIZES = {"nqueens": lambda n: n not in (2, 3), "oa": oa_accepts, "oa-jittered": oa_accepts}
 _BUILTIN = [
     ("uniform", uniform, "independent uniform points", "-", 2, None, True),
     ("jittered", jittered, "one point per cell of the most even grid (a x b, closest to square)",
@@ -114,9 +126,15 @@ _BUILTIN = [
      "Christensen, Kensler, Kilpatrick 2018; Helmer et al. 2021", 2, (2,), True),
     ("halton", halton, "scrambled Halton (random digit permutations, scipy)",
      "Halton 1960; Owen 2017", 2, None, True),
+    ("oa", oa, "orthogonal array (Bose, strength 2): every 2D projection s x s jittered, "
+     "every 1D projection N-rooks; n = s^2, s a prime power",
+     "Jarosz, Enayet, Kensler, Kilpatrick, Christensen 2019; Bose 1939", 2, None, True),
+    ("oa-jittered", oa_jittered, "orthogonal array, jittered variant: every 2D projection "
+     "s x s jittered; n = s^2", "Jarosz et al. 2019", 2, None, True),
     ("poisson", poisson, "Poisson-disk blue noise (Bridson, scipy), exactly n points",
      "Cook 1986; Bridson 2007", 2, None, False),
 ]
 for _args in _BUILTIN:
     register(_args[0], _args[1], summary=_args[2], reference=_args[3], default_dim=_args[4],
-             dims=_args[5], unbiased=_args[6], compiled=_FORMS.get(_args[0]))
+             dims=_args[5], unbiased=_args[6], compiled=_FORMS.get(_args[0]),
+             sizes=_SIZES.get(_args[0]))

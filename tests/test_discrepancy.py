@@ -63,15 +63,18 @@ def test_star_discrepancy_matches_wahlstroms_dem_test_data(engine, stop, expecte
 
 
 def test_star_discrepancy_memory_is_linear():
-    """16,384 points in a fresh process stay under 300 MB of resident memory (the
-    rank-grid form took 10.6 GB)."""
+    """16,384 points raise a fresh process's peak resident memory by under 50 MB over
+    64 points (which import and compile everything); the rank-grid form took 10.6 GB."""
     script = ("import resource, numpy as np\n"
               "from analysis.discrepancy import star_discrepancy_2d\n"
+              "peak = lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss\n"
+              "star_discrepancy_2d(np.random.default_rng(1).random((64, 2)))\n"
+              "before = peak()\n"
               "star_discrepancy_2d(np.random.default_rng(1).random((16384, 2)))\n"
-              "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n")
-    peak_kb = int(subprocess.run([sys.executable, "-c", script], check=True,
-                                 capture_output=True, text=True).stdout)
-    assert peak_kb < 300_000
+              "print(peak() - before)\n")
+    grown_kb = int(subprocess.run([sys.executable, "-c", script], check=True,
+                                  capture_output=True, text=True).stdout)
+    assert grown_kb < 50_000
 
 
 @given(n=st.integers(1, 60), d=st.integers(1, 3), seed=st.integers(0, 2**32),

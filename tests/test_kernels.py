@@ -69,7 +69,7 @@ def test_compiled_forms_rebuild_exactly_the_samples_of_stratified_groups(name, s
     same numbers as samplers.stratified_groups, in the same order, give the same samples."""
     scene = load_scene(PEERS[0]) if name == "checker-horizon" else load_scene(name)
     groups, count = sample_groups(scene), 5
-    for spp in (1, 7, 12, 64):
+    for spp in [spp for spp in (1, 7, 12, 25, 64) if samplers.info(sampler).accepts(spp)]:
         expected = camera_samples(scene, sampler, spp, "shuffled", np.random.default_rng(3), count)
         forms = compiled_forms(sampler, "shuffled", groups)
         drawn = draw_groups(groups, forms, spp, "shuffled", np.random.default_rng(3), count)

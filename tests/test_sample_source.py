@@ -18,6 +18,10 @@ def test_every_form_builds_its_samplers_points_from_the_same_draws(name, n, dim,
     entry = samplers.info(name)
     if entry.dims is not None:
         dim = entry.dims[0]
+    while not entry.accepts(n):          # the next size the sampler takes (oa: s^2)
+        n += 1
+    if name.startswith("oa"):
+        dim = min(dim, int(round(n**0.5)) + 1)
     expected = entry.function(n, dim, rng=seed, batch=count)
     gen = np.random.default_rng(seed)
     got = entry.compiled.points(gen, count, n, dim)

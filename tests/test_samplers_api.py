@@ -10,7 +10,7 @@ FAST = [name for name in samplers.names() if name != "poisson"]
 
 
 def valid_n(name, n):
-    return not (name == "nqueens" and n in (2, 3))
+    return samplers.info(name).accepts(n)
 
 
 @pytest.mark.parametrize("name", samplers.names())
@@ -108,7 +108,8 @@ def test_pooled_points_are_uniform_so_estimates_are_unbiased(name):
     from scipy.stats import chisquare
 
     info = samplers.info(name)
-    n = 12   # not a power of two, so no sampler's strata align with the test grid
+    # not a power of two, so no sampler's strata align with the test grid
+    n = 12 if info.accepts(12) else 9
     points = info.function(n, info.default_dim, rng=7, batch=4000)
     cells = np.floor(points[..., :2] * 8).astype(int).reshape(-1, 2)
     counts = np.bincount(cells[:, 0] * 8 + cells[:, 1], minlength=64)

@@ -1,0 +1,156 @@
+"""Orthogonal array sampling (Jarosz et al. 2019): Bose's strength-2 arrays, randomised."""
+
+from __future__ import annotations
+
+from math import isqrt
+
+import numpy as np
+
+from ._galois import field_tables, prime_power
+from ._source import CompiledForm
+from ._stratified import _random_permutations
+from ._validate import as_generator, check_batch, check_int, finish
+
+VARIANTS = ("multi-jittered", "jittered")
+
+
+def oa_accepts(n):
+    """Whether `oa` takes n points: 1 or the square of a prime power."""
+    s = isqrt(n)
+    return n == 1 or (s * s == n and prime_power(s) is not None)
+
+
+def oa_levels(n):
+    """Levels s of the Bose array of n = s^2 runs (s a prime power), or ValueError."""
+    if not oa_accepts(n):
+        valid = [q * q for q in range(2, 24) if prime_power(q)]
+        raise ValueError(f"n must be 1 or the square of a prime power for sampler 'oa' "
+                         f"({', '.join(map(str, valid[:10]))}, ...), got {n}")
+    return isqrt(n)
+
+
+def bose_array(s, dim):
+    """Bose's OA(s^2, dim, s, 2): (s^2, dim) levels in 0 .. s-1, every pair of columns
+    holding every pair of levels exactly once.
+
+    Run i = a s + b has columns a, b, and a + e_k b for the field's nonzero elements
+    e_1 .. e_{s-1} (with s prime: (a + k b) mod s), so dim <= s + 1.
+    """
+    add, mul = field_tables(s)
+    a, b = np.divmod(np.arange(s * s), s)
+    columns = [a, b] + [add[a, mul[k, b]] for k in range(1, dim - 1)]
+    return np.stack(columns[:dim], axis=1)
+
+
+def _check(n, dim, batch, variant):
+    n, dim, batch = check_int(n, "n"), check_int(dim, "dim"), check_batch(batch)
+    if variant not in VARIANTS:
+        raise ValueError(f"variant must be one of {VARIANTS}, got {variant!r}")
+    s = oa_levels(n)
+    if n > 1 and dim > s + 1:
+        raise ValueError(f"dim must be <= s + 1 = {s + 1} for sampler 'oa' with n = {n} "
+                         f"= {s}^2 (a Bose array has at most s + 1 columns), got {dim}")
+    return n, dim, batch, s
+
+
+def oa_draws(gen, count, n, dim, variant="multi-jittered"):
+    """Every number `oa` takes from ``gen``, in its order: a permutation of the s levels
+    per column, (multi-jittered) a permutation of the s fine offsets per coarse stratum
+    and column, then the uniforms."""
+    s = max(oa_levels(n), 1)
+    levels = _random_permutations(gen, (count, dim), s)
+    offsets = _random_permutations(gen, (count, dim, s), s) if variant == "multi-jittered" else None
+    return levels, offsets, gen.random((count, n, dim))
+
+
+def oa_build(draws, n, dim):
+    """The points of `oa` from its draws (`oa_draws`), (count, n, dim)."""
+    levels, offsets, uniforms = draws
+    count = len(uniforms)
+    if n == 1:
+        return finish(uniforms.copy(), count)
+    s = isqrt(n)
+    array = bose_array(s, dim)                                   # (n, dim)
+    pattern, cols = np.arange(count)[:, None, None], np.arange(dim)[None, None, :]
+    coarse = levels[pattern, cols, array[None, :, :]]            # (count, n, dim)
+    if offsets is None:
+        points = (coarse + uniforms) / s
+    else:
+        # every coarse stratum of a column holds s runs (strength 2): rank them within
+        # it, in run order, and give rank t the stratum's fine offset offsets[.., t]
+        rank = np.empty((n, dim), dtype=np.intp)
+        for j in range(dim):
+            order = np.argsort(array[:, j], kind="stable")
+            rank[order, j] = np.tile(np.arange(s), s)
+        fine = offsets[pattern, cols, coarse, rank[None, :, :]]
+        points = ((coarse * s + fine) + uniforms) / n
+    return finish(points, count)
+
+
+def oa(n, dim=2, *, rng=None, batch=None, variant="multi-jittered"):
+    """Orthogonal array points: every pair of dimensions jittered on an s x s grid.
+
+    Bose's strength-2 orthogonal array OA(s^2, dim, s, 2) (``n = s^2``, s a prime
+    power, ``dim <= s + 1``) with its levels randomly permuted per column, so that
+    every 2D projection has exactly one point in each of its ``s x s`` cells. The
+    'jittered' variant puts each point uniformly in its cell; 'multi-jittered' also
+    makes every 1D projection a Latin hypercube of ``n`` strata, by a random
+    permutation of the fine offsets within each coarse stratum (the paper's MJ-style
+    offsets with their shuffle). Unlike Mitsuba's ``orthogonal`` sampler, which rounds
+    the sample count up to the next prime square, another n is an error.
+
+    Parameters
+    ----------
+    n : int
+        Points per pattern: 1 or ``s**2`` with s a prime power (4, 9, 16, 25, 49,
+        64, 81, 121, 169, 256, 289, ...).
+    dim : int, optional
+        Dimensions, ``1 <= dim <= s + 1``.
+    rng : {None, int, SeedSequence, Generator}, optional
+        Source of randomness, normalised with `numpy.random.default_rng`.
+    batch : int, optional
+        Number of independent patterns; ``None`` returns one.
+    variant : {'multi-jittered', 'jittered'}, optional
+
+    Returns
+    -------
+    ndarray
+        ``(n, dim)`` float64 in [0, 1), or ``(batch, n, dim)``; points in run order.
+
+    References
+    ----------
+    .. [1] W. Jarosz, A. Enayet, A. Kensler, C. Kilpatrick, P. Christensen, "Orthogonal
+       array sampling for Monte Carlo rendering", Computer Graphics Forum 38(4)
+       (EGSR), 2019.
+    .. [2] R. C. Bose, "On the construction of balanced incomplete block designs",
+       Annals of Eugenics 9, 1939.
+
+    Examples
+    --------
+    >>> p = oa(25, 4, rng=0)
+    >>> cells = {(int(x * 5), int(y * 5)) for x, y in p[:, [1, 3]]}
+    >>> len(cells)
+    25
+    >>> sorted((p[:, 2] * 25).astype(int).tolist()) == list(range(25))
+    True
+    """
+    n, dim, batch, _ = _check(n, dim, batch, variant)
+    draws = oa_draws(as_generator(rng), batch or 1, n, dim, variant)
+    points = oa_build(draws, n, dim)
+    return points if batch else points[0]
+
+
+def oa_jittered(n, dim=2, *, rng=None, batch=None):
+    """`oa` with ``variant='jittered'``: each point uniform in its coarse cell."""
+    return oa(n, dim, rng=rng, batch=batch, variant="jittered")
+
+
+def _checked_draws(variant):
+    def draw(gen, count, n, dim):
+        _check(n, dim, count, variant)
+        return oa_draws(gen, count, n, dim, variant)
+    return draw
+
+
+OA_FORM = CompiledForm(_checked_draws("multi-jittered"), oa_build)
+OA_JITTERED_FORM = CompiledForm(_checked_draws("jittered"), oa_build)
