@@ -125,7 +125,7 @@ def l2_star_discrepancy(points):
     Examples
     --------
     >>> round(l2_star_discrepancy([[0.5, 0.5]]), 6)
-    0.190941
+    0.282597
     """
     p = _as_points(points)
     n, d = p.shape

@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-from samplers import as_generator, check_int, get
+from samplers import as_generator, check_int, get, info
 
 from ._compiled import choose_engine, kernel_tracer
 from .camera import ThinLensCamera
@@ -48,8 +48,13 @@ def check_render_args(sampler, spp, strategy):
     spp = check_int(spp, "spp")
     if strategy not in STRATEGIES:
         raise ValueError(f"strategy must be one of {STRATEGIES}, got {strategy!r}")
-    if not callable(sampler):
-        get(sampler)
+    if not callable(sampler) and not info(sampler).accepts(spp):
+        try:                                   # the sampler's own words for its sizes
+            get(sampler)(spp, info(sampler).default_dim, rng=0)
+            reason = ""
+        except ValueError as exc:
+            reason = f": {exc}"
+        raise ValueError(f"spp={spp} is not a sample count sampler {sampler!r} takes{reason}")
     return spp
 
 
