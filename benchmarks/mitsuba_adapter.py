@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-MITSUBA_SAMPLERS = ("independent", "stratified", "multijitter", "ldsampler")
+MITSUBA_SAMPLERS = ("independent", "stratified", "multijitter", "ldsampler", "orthogonal")
 VARIANTS = ("llvm_ad_mono", "scalar_rgb")
 
 

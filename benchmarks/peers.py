@@ -1,12 +1,20 @@
-"""samplab against Mitsuba 3 on the same two scenes: seconds, rays/s and true errors.
+"""samplab against Mitsuba 3 on the same two scenes, like for like: rays/s and true errors.
 
 Both programs render benchmarks/peer_scenes/*.toml (Mitsuba through
-benchmarks/mitsuba_adapter.py) at 256 x 256 with 16 and 256 samples per pixel, and
-every render is scored against samplab's reference of the scene: RMSE (mean over
-trials, with its standard error), bias (mean signed error) and the largest pixel
-error. Mitsuba's own 4096-spp render is scored the same way, which shows what a
-"converged" noisy reference is worth. Timings are the best of the trials after a
-warm-up render; Mitsuba's first render (JIT compilation included) is reported apart.
+benchmarks/mitsuba_adapter.py) at 256 x 256, in this one process.
+
+Speed: each cell pairs a samplab sampler with Mitsuba's sampler of the same method
+(uniform / independent, jittered / stratified, multijitter / multijitter, oa joint /
+orthogonal) at the sample count Mitsuba really uses (it rounds 16 to 25 and 256 to
+289 for orthogonal, and samplab renders the same count). After one warm-up render
+of each, the two programs alternate render for render (which goes first alternates
+too); the ratio is Mitsuba's best time over samplab's best (> 1: samplab faster),
+with the range of the per-round ratios as its spread.
+
+Error: every render of both programs is scored against samplab's reference of the
+scene (RMSE, mean over trials with its standard error; bias; largest pixel error),
+every sampler of each program at 16, 25, 256 and 289 spp; each program's best at a
+count is taken only among renders that used exactly that count.
 
 Run it with Mitsuba through `make bench-peers` (its own .venv-peers), or here without
 Mitsuba for samplab's rows only:
@@ -29,11 +37,28 @@ from _path import load_local
 
 SCENES = ("checker-horizon", "rect-lens")
 SCENE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "peer_scenes")
-# (sampler, strategy): 'shuffled' pairs pixel and lens patterns at random, 'joint'
-# draws the 4D pattern at once (Owen-scrambled Sobol over pixel and lens together)
+# (samplab sampler, strategy, Mitsuba sampler): the same method in both programs
+PAIRS = (("uniform", "shuffled", "independent"), ("jittered", "shuffled", "stratified"),
+         ("multijitter", "shuffled", "multijitter"), ("oa", "joint", "orthogonal"))
+SPEED_SPPS = (16, 256)
+ERROR_SPPS = (16, 25, 256, 289)
+# samplab's samplers in the error table: 'shuffled' pairs pixel and lens patterns at
+# random, 'joint' draws the 4D pattern at once
 SAMPLAB_SAMPLERS = (("uniform", "shuffled"), ("jittered", "shuffled"), ("multijitter", "shuffled"),
-                    ("pmj02", "shuffled"), ("sobol-owen", "shuffled"), ("sobol-owen", "joint"))
-SPPS = (16, 256)
+                    ("pmj02", "shuffled"), ("sobol-owen", "shuffled"), ("sobol-owen", "joint"),
+                    ("oa", "shuffled"), ("oa", "joint"))
+
+
+def cpu_name():
+    """The CPU's model name (from /proc/cpuinfo) and whether it has AVX-512."""
+    try:
+        with open("/proc/cpuinfo") as handle:
+            text = handle.read()
+    except OSError:
+        return platform.processor() or platform.machine()
+    model = next((line.split(":", 1)[1].strip() for line in text.splitlines()
+                  if line.startswith("model name")), platform.machine())
+    return model + (", AVX-512" if " avx512f" in text else "")
 
 
 def load_peer_scene(name, resolution=None):
@@ -73,52 +98,115 @@ def _timed_trials(render_once, trials):
     return images, best, first
 
 
+def _label(sampler, strategy):
+    return sampler if strategy == "shuffled" else f"{sampler} ({strategy})"
+
+
 def samplab_rows(scene, reference, spps, trials, samplers=SAMPLAB_SAMPLERS):
+    """Every samplab sampler at every count it takes: time and error."""
+    import samplers as registry
     from raytrace import render
 
     rows = []
     pixels = scene.camera.resolution[0] * scene.camera.resolution[1]
     for spp in spps:
         for sampler, strategy in samplers:
+            if not registry.info(sampler).accepts(spp):
+                continue
             images, seconds, _ = _timed_trials(
                 lambda seed: render(scene, sampler, spp, strategy=strategy, rng=seed), trials)
-            name = sampler if strategy == "shuffled" else f"{sampler} ({strategy})"
-            rows.append({"program": "samplab", "variant": "numpy" if not _numba() else "numba",
-                         "sampler": name, "spp_asked": spp, "spp_used": spp,
+            rows.append({"program": "samplab", "variant": "numba" if _numba() else "numpy",
+                         "sampler": _label(sampler, strategy), "spp_asked": spp, "spp_used": spp,
                          "seconds": seconds, "rays_per_s": pixels * spp / seconds,
                          **score(images, reference)})
     return rows
 
 
 def _numba():
-    from raytrace import _kernels
+    from samplers import kernels
 
-    return _kernels.available()
+    return kernels.available()
+
+
+def _mitsuba_renderer(scene, sampler, spp):
+    """(render(seed) -> luminance image, the sample count Mitsuba uses)."""
+    import mitsuba as mi
+    import numpy as np
+
+    peer = load_local("mitsuba_adapter").load(scene, sampler, spp)
+    used = int(peer.sensors()[0].sampler().sample_count())
+
+    def render_once(seed):
+        image = mi.render(peer, spp=used, seed=seed)
+        return np.array(image, dtype=np.float64)[..., 0]   # luminance (or R = G = B)
+    return render_once, used
 
 
 def mitsuba_rows(scene, reference, spps, trials, samplers, variant):
     import mitsuba as mi
-    import numpy as np
 
-    adapter = load_local("mitsuba_adapter")
     mi.set_variant(variant)
     rows = []
     pixels = scene.camera.resolution[0] * scene.camera.resolution[1]
     for spp in spps:
         for sampler in samplers:
-            peer = adapter.load(scene, sampler, spp)
-            used = int(peer.sensors()[0].sampler().sample_count())
-
-            def render_once(seed):
-                image = mi.render(peer, spp=spp, seed=seed)
-                return np.array(image, dtype=np.float64)[..., 0]   # luminance (or R = G = B)
-
+            render_once, used = _mitsuba_renderer(scene, sampler, spp)
             images, seconds, first = _timed_trials(render_once, trials)
             rows.append({"program": "mitsuba", "variant": variant, "sampler": sampler,
                          "spp_asked": spp, "spp_used": used, "seconds": seconds,
                          "first_render_s": first, "rays_per_s": pixels * used / seconds,
                          **score(images, reference)})
     return rows
+
+
+def speed_cells(scene, reference, spps, rounds, pairs=PAIRS):
+    """Like-for-like timing: per pair and count, both programs alternate renders."""
+    import mitsuba as mi
+
+    from raytrace import render
+
+    mi.set_variant("llvm_ad_mono")
+    pixels = scene.camera.resolution[0] * scene.camera.resolution[1]
+    cells = []
+    for spp in spps:
+        for ours, strategy, theirs in pairs:
+            theirs_once, used = _mitsuba_renderer(scene, theirs, spp)
+
+            def ours_once(seed, ours=ours, strategy=strategy, used=used):
+                return render(scene, ours, used, strategy=strategy, rng=seed)
+            ours_once(10_000), theirs_once(10_000)          # warm-up: compile, JIT, caches
+            times = {"samplab": [], "mitsuba": []}
+            images = {"samplab": [], "mitsuba": []}
+            for r in range(rounds):
+                order = (("samplab", ours_once), ("mitsuba", theirs_once))
+                for program, once in (order if r % 2 == 0 else order[::-1]):
+                    start = time.perf_counter()
+                    images[program].append(once(r))
+                    times[program].append(time.perf_counter() - start)
+            ratios = [m / s for s, m in zip(times["samplab"], times["mitsuba"])]
+            best_s, best_m = min(times["samplab"]), min(times["mitsuba"])
+            cells.append({"pair": f"{_label(ours, strategy)} / {theirs}", "spp_asked": spp,
+                          "spp_used": used, "samplab_s": best_s, "mitsuba_s": best_m,
+                          "samplab_mrays": pixels * used / best_s / 1e6,
+                          "mitsuba_mrays": pixels * used / best_m / 1e6,
+                          "ratio": best_m / best_s, "ratio_min": min(ratios), "ratio_max": max(ratios),
+                          "samplab_rmse": score(images["samplab"], reference)["rmse"],
+                          "mitsuba_rmse": score(images["mitsuba"], reference)["rmse"]})
+            print(f"  {cells[-1]['pair']} {used} spp: ratio {cells[-1]['ratio']:.2f}",
+                  file=sys.stderr, flush=True)
+    return cells
+
+
+def best_rows(rows, spps):
+    """Each program's lowest-RMSE row at each count, among rows that used that count."""
+    best = {}
+    for spp in spps:
+        for program in ("samplab", "mitsuba"):
+            exact = [r for r in rows if r["program"] == program and r["spp_used"] == spp
+                     and r["variant"] != "scalar_rgb"]
+            if exact:
+                best[(spp, program)] = min(exact, key=lambda r: r["rmse"])
+    return best
 
 
 def mitsuba_sample_counts(scene, asked=(10, 32, 100, 1000)):
@@ -207,7 +295,35 @@ def markdown(result):
         lines += [f"## {scene['name']} ({scene['resolution'][0]} x {scene['resolution'][1]})", "",
                   f"samplab reference: {ref['method']}, exact={ref['exact']}, largest bound "
                   f"{ref['max_bound']:.2g}, RMS standard error {ref.get('rms_se', 0.0):.2g}, "
-                  f"{ref['seconds']:.1f} s.", "",
+                  f"{ref['seconds']:.1f} s.", ""]
+        if scene.get("speed"):
+            rounds = scene["speed_rounds"]
+            lines += [f"Like for like, {rounds} alternating rounds after a warm-up of each; ratio = "
+                      "Mitsuba's best time / samplab's best time (> 1: samplab faster), in "
+                      "brackets the range of the per-round ratios:", "",
+                      "| samplab / Mitsuba sampler | spp (asked/used) | samplab s | Mitsuba s "
+                      "| samplab M rays/s | Mitsuba M rays/s | ratio [range] | RMSE samplab | RMSE Mitsuba |",
+                      "|---|---|---|---|---|---|---|---|---|"]
+            for c in scene["speed"]:
+                lines.append(f"| {c['pair']} | {c['spp_asked']}/{c['spp_used']} | {c['samplab_s']:.4f} | "
+                             f"{c['mitsuba_s']:.4f} | {c['samplab_mrays']:.1f} | {c['mitsuba_mrays']:.1f} | "
+                             f"{c['ratio']:.2f} [{c['ratio_min']:.2f}, {c['ratio_max']:.2f}] | "
+                             f"{c['samplab_rmse']:.5f} | {c['mitsuba_rmse']:.5f} |")
+            lines.append("")
+        best = best_rows(scene["rows"], ERROR_SPPS)
+        if best:
+            lines += ["Lowest RMSE of each program's samplers at a sample count (renders that used "
+                      "exactly that count):", "", "| spp | samplab best | Mitsuba best |", "|---|---|---|"]
+            for spp in ERROR_SPPS:
+                cells = []
+                for program in ("samplab", "mitsuba"):
+                    r = best.get((spp, program))
+                    cells.append("-" if r is None else
+                                 f"{r['rmse']:.5f} ± {r['rmse_se']:.5f} ({r['sampler']})")
+                if cells != ["-", "-"]:
+                    lines.append(f"| {spp} | {cells[0]} | {cells[1]} |")
+            lines.append("")
+        lines += ["Every render (best time of the trials after a warm-up):", "",
                   "| program | variant | sampler | spp (asked/used) | s per render | M rays/s "
                   "| RMSE | bias | max error | first render s |",
                   "|---|---|---|---|---|---|---|---|---|---|"]
@@ -245,21 +361,24 @@ def chart(result, path):
             ax.plot([r["seconds"] for r in rows], [r["rmse"] for r in rows], style, ms=5, label=label)
         ax.set(xscale="log", yscale="log", xlabel="seconds per render (256 x 256)",
                ylabel="RMSE against samplab's reference",
-               title=f"{scene['name']}: each line 16 spp (left) to 256 spp (right)")
+               title=f"{scene['name']}: each line {min(r['spp_used'] for r in scene['rows'])} spp "
+                     f"(left) to {max(r['spp_used'] for r in scene['rows'])} spp (right)")
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=9)
     save(fig, path)
 
 
-def run(out, quick=False, with_mitsuba=True, resolution=None, trials=None):
+def run(out, quick=False, with_mitsuba=True, resolution=None, trials=None, rounds=None):
     import numpy as np
 
     from analysis._io import write_text
     from raytrace import reference as samplab_reference
 
-    trials = trials or (2 if quick else 4)
-    spps = (16,) if quick else SPPS
-    result = {"machine": f"{platform.machine()}, {os.cpu_count()} cores, Python "
+    trials = trials or (2 if quick else 3)
+    rounds = rounds or (3 if quick else 7)
+    error_spps = (16, 25) if quick else ERROR_SPPS
+    speed_spps = (16,) if quick else SPEED_SPPS
+    result = {"machine": f"{cpu_name()}, {os.cpu_count()} cores, Python "
                          f"{platform.python_version()}, numpy {np.__version__}", "scenes": []}
     for name in SCENES:
         scene = load_peer_scene(name, resolution)
@@ -271,14 +390,19 @@ def run(out, quick=False, with_mitsuba=True, resolution=None, trials=None):
                                # an estimate's bound is 4 standard errors: its own RMS noise
                                "rms_se": float(np.sqrt(np.mean((ref.bound / 4.0) ** 2))),
                                "seconds": time.perf_counter() - start}, "rows": []}
-        print(f"{name}: samplab ...", file=sys.stderr, flush=True)
-        entry["rows"] += samplab_rows(scene, ref.image, spps, trials)
         if with_mitsuba:
-            print(f"{name}: mitsuba ...", file=sys.stderr, flush=True)
-            entry["rows"] += mitsuba_rows(scene, ref.image, spps, trials,
-                                          load_local("mitsuba_adapter").MITSUBA_SAMPLERS, "llvm_ad_mono")
-            entry["rows"] += mitsuba_rows(scene, ref.image, spps, min(trials, 2), ("independent",),
-                                          "scalar_rgb")
+            print(f"{name}: like-for-like speed ...", file=sys.stderr, flush=True)
+            entry["speed"] = speed_cells(scene, ref.image, speed_spps, rounds)
+            entry["speed_rounds"] = rounds
+        print(f"{name}: samplab errors ...", file=sys.stderr, flush=True)
+        entry["rows"] += samplab_rows(scene, ref.image, error_spps, trials)
+        if with_mitsuba:
+            print(f"{name}: mitsuba errors ...", file=sys.stderr, flush=True)
+            adapter = load_local("mitsuba_adapter")
+            entry["rows"] += mitsuba_rows(scene, ref.image, error_spps, trials,
+                                          adapter.MITSUBA_SAMPLERS, "llvm_ad_mono")
+            entry["rows"] += mitsuba_rows(scene, ref.image, error_spps[:1], min(trials, 2),
+                                          ("independent",), "scalar_rgb")
             entry["mitsuba_reference"] = mitsuba_reference_row(scene, ref.image, 256 if quick else 4096)
             if name == SCENES[0]:
                 result["mitsuba_sample_counts"] = mitsuba_sample_counts(scene)
@@ -298,7 +422,7 @@ def run(out, quick=False, with_mitsuba=True, resolution=None, trials=None):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", default="build/peers")
-    parser.add_argument("--quick", action="store_true", help="16 spp only, 2 trials")
+    parser.add_argument("--quick", action="store_true", help="fewer counts, trials and rounds")
     parser.add_argument("--no-mitsuba", action="store_true", help="samplab's rows only")
     args = parser.parse_args(argv)
     with_mitsuba = not args.no_mitsuba

@@ -129,10 +129,30 @@ def test_samplab_only_run_writes_report_json_and_chart(tmp_path):
     saved = json.loads((tmp_path / "peers.json").read_text())
     assert [s["name"] for s in saved["scenes"]] == ["checker-horizon", "rect-lens"]
     rows = result["scenes"][0]["rows"]
-    assert len(rows) == len(peers.SAMPLAB_SAMPLERS)
-    assert {r["sampler"] for r in rows} >= {"uniform", "jittered", "sobol-owen (joint)"}
-    # uniform has the largest error of samplab's samplers on both scenes
+    assert len([r for r in rows if r["spp_used"] == 16]) == len(peers.SAMPLAB_SAMPLERS)
+    assert {r["sampler"] for r in rows} >= {"uniform", "jittered", "sobol-owen (joint)", "oa (joint)"}
+    # uniform has the largest error of samplab's samplers on both scenes, at each count
     for scene in result["scenes"]:
-        by = {r["sampler"]: r["rmse"] for r in scene["rows"]}
-        assert max(by, key=by.get) == "uniform"
-    assert "| samplab |" in (tmp_path / "peers.md").read_text()
+        for spp in (16, 25):
+            by = {r["sampler"]: r["rmse"] for r in scene["rows"] if r["spp_used"] == spp}
+            assert max(by, key=by.get) == "uniform"
+    text = (tmp_path / "peers.md").read_text()
+    assert "| samplab |" in text and "Lowest RMSE of each program" in text
+
+
+def test_like_for_like_pairs_and_best_rows_never_mix_counts():
+    """Every speed pair is one method in both programs, and a program's best at a count
+    comes only from renders that used that count (ldsampler's 32 for 25 is left out)."""
+    peers = load_bench("peers")
+    same_method = {"uniform": "independent", "jittered": "stratified",
+                   "multijitter": "multijitter", "oa": "orthogonal"}
+    assert all(same_method[ours] == theirs for ours, _, theirs in peers.PAIRS)
+    rows = [{"program": "mitsuba", "variant": "llvm_ad_mono", "sampler": "ldsampler",
+             "spp_used": 32, "rmse": 0.001},
+            {"program": "mitsuba", "variant": "llvm_ad_mono", "sampler": "orthogonal",
+             "spp_used": 25, "rmse": 0.005},
+            {"program": "samplab", "variant": "numba", "sampler": "oa (joint)",
+             "spp_used": 25, "rmse": 0.004}]
+    best = peers.best_rows(rows, (25,))
+    assert best[(25, "mitsuba")]["sampler"] == "orthogonal"
+    assert best[(25, "samplab")]["sampler"] == "oa (joint)"
