@@ -43,10 +43,13 @@ def camera_parameters(camera):
 
 def checkerboard_parameters(world):
     """A camera-space checkerboard (`worlds.world_in_camera`) as a float64 vector."""
+    size = world.check_size_m
+    # x / size is x * (1 / size) exactly when size is a power of two: two divisions a
+    # ray saved with no change to any result
+    inverse = 1.0 / size if math.frexp(size)[0] == 0.5 else 0.0
     return np.array([world.origin @ world.normal, *world.normal, *world.axis,
                      world.origin @ world.axis, *world.second, world.origin @ world.second,
-                     world.check_size_m, world.values[0], world.values[1],
-                     world.half_extent_m])
+                     size, world.values[0], world.values[1], world.half_extent_m, inverse])
 
 
 def rectangle_parameters(world):
@@ -139,8 +142,9 @@ def _checker_block(ox, oy, dir_x, dir_y, dz, n, world, background, values):
     on, nx, ny, nz = world[0], world[1], world[2], world[3]
     ax, ay, az, oa = world[4], world[5], world[6], world[7]
     sx, sy, sz, os_ = world[8], world[9], world[10], world[11]
-    size, v0, v1, extent = world[12], world[13], world[14], world[15]
+    size, v0, v1, extent, inverse = world[12], world[13], world[14], world[15], world[16]
     bounded = math.isfinite(extent)
+    exact_inverse = inverse != 0.0
     for j in range(n):
         t = (on - (nx * ox[j] + ny * oy[j] + nz * 0.0)) / (nx * dir_x[j] + ny * dir_y[j] + nz * dz)
         along = ((ax * ox[j] + ay * oy[j] + az * 0.0) + t * (ax * dir_x[j] + ay * dir_y[j] + az * dz)) - oa
@@ -148,7 +152,10 @@ def _checker_block(ox, oy, dir_x, dir_y, dz, n, world, background, values):
         hit = math.isfinite(t) & (t > 0.0)
         inside = (abs(along) <= extent) & (abs(across) <= extent)
         hit = hit & (inside | (not bounded))
-        q = np.floor(along / size) + np.floor(across / size)
+        if exact_inverse:
+            q = np.floor(along * inverse) + np.floor(across * inverse)
+        else:
+            q = np.floor(along / size) + np.floor(across / size)
         # q % 2.0 of a whole number, exactly (also beyond 2**53), without fmod's call
         value = v0 if q - 2.0 * np.floor(q * 0.5) == 0.0 else v1
         values[j] = value if hit else background
@@ -200,14 +207,45 @@ def _block_values(scratch, n, cam, kind, world, rects, background, timed):
                           timed, rects, background, scratch[10], scratch[9])
 
 
+@_jit
+def pairwise_sum(values, start, n):
+    """values[start:start + n] summed as numpy sums a contiguous row (its pairwise
+    summation: eight running sums over blocks of 8 up to 128 values, halves above),
+    so a pixel's mean equals the numpy engine's ``values.mean(axis=1)`` bit for bit;
+    the eight sums also free the loop from waiting on one accumulator."""
+    if n < 8:
+        total = -0.0
+        for j in range(start, start + n):
+            total += values[j]
+        return total
+    if n <= 128:
+        r0, r1, r2, r3 = values[start], values[start + 1], values[start + 2], values[start + 3]
+        r4, r5, r6, r7 = values[start + 4], values[start + 5], values[start + 6], values[start + 7]
+        stop = start + n - n % 8
+        for j in range(start + 8, stop, 8):
+            r0 += values[j]
+            r1 += values[j + 1]
+            r2 += values[j + 2]
+            r3 += values[j + 3]
+            r4 += values[j + 4]
+            r5 += values[j + 5]
+            r6 += values[j + 6]
+            r7 += values[j + 7]
+        total = ((r0 + r1) + (r2 + r3)) + ((r4 + r5) + (r6 + r7))
+        for j in range(stop, start + n):
+            total += values[j]
+        return total
+    half = n // 2
+    half -= half % 8
+    return pairwise_sum(values, start, half) + pairwise_sum(values, start + half, n - half)
+
+
 @_jit(inline=True)
 def _reduce_block(scratch, first, count, spp, out):
     """Means of ``count`` pixels' consecutive spp values into out[first:first + count]."""
+    values = scratch[9]
     for q in range(count):
-        total = 0.0
-        for j in range(spp):
-            total += scratch[9, q * spp + j]
-        out[first + q] = total / spp
+        out[first + q] = pairwise_sum(values, q * spp, spp) / spp
 
 
 SOURCE_SAMPLES, SOURCE_STRATA, SOURCE_OWEN = 0, 1, 2

@@ -49,6 +49,29 @@ def test_numba_and_numpy_engines_agree_to_1e12(name, sampler, strategy):
     assert np.max(np.abs(a - b)) <= 1e-12
 
 
+@pytest.mark.parametrize("name", ["checker-pinhole", "checker-tilted", "rect-focus", "rect-defocus",
+                                  "motion", PEERS[0], PEERS[1]])
+@pytest.mark.parametrize("spp", [1, 7, 16, 129, 289])
+def test_engines_give_the_same_bytes_where_the_arithmetic_is_the_same(name, spp):
+    """The kernel's pixel mean is numpy's pairwise summation: with the same samples
+    and the same operations the images are identical, not merely close (the
+    concentric map's sin and cos polynomials may still move a last bit)."""
+    scene = small(load_scene(name))
+    a = render(scene, "jittered", spp, rng=9, engine="numba")
+    b = render(scene, "jittered", spp, rng=9, engine="numpy")
+    assert np.max(np.abs(a - b)) <= 1e-12
+    if scene.camera.aperture_radius_mm == 0 or scene.camera.disk_map != "concentric":
+        assert a.tobytes() == b.tobytes()
+
+
+@given(values=st.lists(st.floats(-1e6, 1e6), min_size=1, max_size=700),
+       pad=st.integers(0, 9))
+def test_pairwise_sum_is_numpys_row_sum(values, pad):
+    row = np.asarray(values)
+    flat = np.concatenate([np.full(pad, 7.0), row])
+    assert _kernels.pairwise_sum(flat, pad, len(row)) == row.reshape(1, -1).sum(axis=1)[0]
+
+
 @pytest.mark.parametrize("aperture,disk_map", [("disk", "polar"), ("square", "concentric")])
 def test_other_apertures_agree(aperture, disk_map):
     import dataclasses
