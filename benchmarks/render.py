@@ -4,6 +4,9 @@
   generation included (best of 3), with 1 thread and with all cores, on the numpy
   engine (the reference implementation) and the compiled one, with their ratio;
 - reference: the exact reference of both scenes at 256 x 256 (target < 10 s each);
+- start-up: `samplab render` of rect-lens from a fresh process on each engine at
+  2^16 .. 2^23 rays, which is where `engine='auto'` switches (`NUMBA_MIN_RAYS`), and
+  the same renders in a warm process;
 - memory: with --memory, a 1024 x 1024 render at 256 spp and the process's peak RSS
   (target < 2 GiB).
 Run:
@@ -28,6 +31,42 @@ def at_resolution(name, columns, rows):
     return variant(name, resolution=[columns, rows])
 
 
+def engine_crossover():
+    """Fresh-process wall time of `samplab render` on each engine, and warm in-process
+    render times, from 2^16 to 2^23 rays (jittered, rect-lens)."""
+    import math
+    import subprocess
+    import tempfile
+
+    from raytrace._compiled import NUMBA_MIN_RAYS
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "peer_scenes", "rect-lens.toml")
+    print(f"engine start-up (rect-lens, jittered; 'auto' switches at 2^{math.log2(NUMBA_MIN_RAYS):.0f} "
+          "rays in a fresh process, at once in a warm one):")
+    with tempfile.TemporaryDirectory() as tmp:
+        for side, spp in ((128, 4), (256, 4), (512, 4), (512, 8), (512, 16), (512, 32)):
+            walls = {}
+            for engine in ("numpy", "numba"):
+                command = [sys.executable, "-m", "analysis.cli", "render", "--scene", path,
+                           "--resolution", f"{side}x{side}", "--spp", str(spp), "--sampler",
+                           "jittered", "--engine", engine, "-o", os.path.join(tmp, "out.npy")]
+                walls[engine] = best_of(lambda: subprocess.run(command, check=True, capture_output=True))
+            scene = at_scene(path, side)
+            raytrace.render(scene, "jittered", spp, rng=0, engine="numba")
+            warm = {engine: best_of(lambda: raytrace.render(scene, "jittered", spp, rng=1, engine=engine))
+                    for engine in ("numpy", "numba")}
+            rays = side * side * spp
+            print(f"  2^{math.log2(rays):4.1f} rays: fresh numpy {walls['numpy']:.2f} s, numba "
+                  f"{walls['numba']:.2f} s; warm numpy {warm['numpy'] * 1e3:.0f} ms, numba "
+                  f"{warm['numba'] * 1e3:.0f} ms")
+
+
+def at_scene(path, side):
+    import dataclasses
+
+    scene = raytrace.scene.load_scene(path)
+    return dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=(side, side)))
+
+
 def main():
     cores = os.cpu_count() or 1
     rays = 256 * 256 * 64
@@ -49,6 +88,7 @@ def main():
         t = time.perf_counter() - start
         print(f"  reference {name:<16} {t:6.2f} s  exact={ref.exact}  max bound {ref.max_bound:.3g}"
               f"  mean bound {ref.bound.mean():.2g}   (target < 10 s)")
+    engine_crossover()
     if "--memory" in sys.argv:
         scene = at_resolution("checker-pinhole", 1024, 1024)
         start = time.perf_counter()

@@ -20,9 +20,13 @@ from samplers import info, random_orders
 from .samples import camera_samples, group_samplers, sample_groups
 
 ENGINES = ("auto", "numpy", "numba")
-# Below this many rays 'auto' stays on numpy: importing numba and loading its cached
-# kernel (~0.3 s) would cost more than it saves.
-NUMBA_MIN_RAYS = 1 << 20
+# 'auto' in a process that has not loaded the kernels stays on numpy below this many
+# rays: importing numba and loading the cached kernels costs ~0.55 s, and numba traces
+# ~75 ns a ray faster, so a fresh `samplab render` breaks even near 7 M rays
+# (benchmarks/render.py measures both, Intel Xeon, 2 cores: 2^22 rays 0.59 s numpy
+# against 0.87 s numba, 2^23 1.01 against 1.03). Once loaded, the kernels are 2-5x
+# faster from 4096 rays on, and 'auto' uses them for every analytic render.
+NUMBA_MIN_RAYS = 1 << 23
 # columns of the kernels' five sample rows used by each group: pixel, lens, time
 _COLUMNS = {"pixel": (0, 1), "lens": (2, 3), "time": (4,)}
 
@@ -36,11 +40,20 @@ def choose_engine(engine, world, rays):
             raise ValueError("engine='numba' traces the analytic worlds only; a mesh world uses numpy")
         return "numpy"
     if engine == "auto":
-        if rays < NUMBA_MIN_RAYS:
+        if rays < NUMBA_MIN_RAYS and not kernels_loaded():
             return "numpy"
         from . import _kernels
         return "numba" if _kernels.available() else "numpy"
     return engine
+
+
+def kernels_loaded():
+    """Whether this process has already compiled or loaded the pixel kernels (so a
+    compiled render costs no start-up)."""
+    import sys
+
+    kernels = sys.modules.get("raytrace._kernels")
+    return kernels is not None and kernels.available() and bool(kernels._pixel_means.signatures)
 
 
 def group_names(groups):

@@ -88,8 +88,9 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     engine : {'auto', 'numpy', 'numba'}, optional
         'numpy' traces with array operations (the reference implementation); 'numba'
         with compiled kernels that repeat its arithmetic (same image to 1e-12, tested;
-        4.6-6.5x the rays per second, `benchmarks/render.py`); 'auto' picks numba for
-        analytic worlds from 2**20 rays on. Both see the same camera samples: the
+        2-5x the rays per second, `benchmarks/render.py`); 'auto' picks numba for
+        analytic worlds once this process has loaded the kernels, or from 2**23 rays
+        on (where their ~0.55 s load pays for itself). Both see the same camera samples: the
         kernels rebuild the samples of every sampler registered with a
         `samplers.CompiledForm` from its own draws, and trace any other sampler's numpy
         samples.

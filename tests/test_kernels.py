@@ -117,16 +117,34 @@ def test_rays_parallel_to_the_plane_see_the_background():
     assert np.array_equal(image, render(scene, "jittered", 4, rng=0, engine="numpy"))
 
 
-def test_engine_choice():
+def test_engine_choice(monkeypatch):
+    import raytrace._compiled as compiled
+
     world = load_scene("checker-front").world
+    monkeypatch.setattr(compiled, "kernels_loaded", lambda: False)
     assert choose_engine("auto", world, NUMBA_MIN_RAYS - 1) == "numpy"
     assert choose_engine("auto", world, NUMBA_MIN_RAYS) == "numba"
+    monkeypatch.setattr(compiled, "kernels_loaded", lambda: True)
+    assert choose_engine("auto", world, 100) == "numba"
     with pytest.raises(ValueError, match="engine must be one of"):
         choose_engine("fast", world, 10)
     mesh = MeshWorld(*checkerboard_mesh(load_scene(PEERS[0]).world))
     assert choose_engine("auto", mesh, 10**9) == "numpy"
     with pytest.raises(ValueError, match="mesh world uses numpy"):
         choose_engine("numba", mesh, 10)
+
+
+def test_kernels_loaded_tells_a_fresh_process_from_a_warm_one():
+    import subprocess
+    import sys
+
+    script = ("from raytrace._compiled import kernels_loaded\n"
+              "from raytrace import render, load_scene\n"
+              "print(kernels_loaded())\n"
+              "render('checker-front', 'jittered', 1, engine='numba', rng=0)\n"
+              "print(kernels_loaded())\n")
+    out = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True, text=True)
+    assert out.stdout.split() == ["False", "True"]
 
 
 def test_uniform_groups_are_never_permuted():
