@@ -21,6 +21,17 @@ import samplers  # noqa: E402
 TARGETS_LHS = {"nrooks": 0.8, "jittered": 0.3, "multijitter": 1.5, "cmj": 1.5}
 
 
+def size_for(name, n):
+    """n, or for a sampler that takes squares only (oa) the next square it takes."""
+    info = samplers.info(name)
+    if info.accepts(n):
+        return n
+    side = int(np.ceil(np.sqrt(n)))
+    while not info.accepts(side * side):
+        side += 1
+    return side * side
+
+
 def main():
     n = 1_000_000
     lhs = best_of(lambda: qmc.LatinHypercube(d=2, rng=0).random(n))
@@ -29,8 +40,8 @@ def main():
     for name in samplers.names():
         if name == "poisson":
             continue
-        fn = samplers.get(name)
-        t = best_of(lambda: fn(n, 2, rng=1), repeats=3)
+        fn, size = samplers.get(name), size_for(name, n)
+        t = best_of(lambda: fn(size, 2, rng=1), repeats=3) * n / size     # per 1,000,000 points
         target = TARGETS_LHS.get(name)
         mark = "" if target is None else f"<= {target}  {'ok' if t / lhs <= target else 'MISSED'}"
         print(f"{name:<12} {t * 1e3:9.1f} {t / lhs:7.2f}  {mark}")

@@ -18,23 +18,30 @@ def _mask_for(length: int) -> np.uint32:
 def _hash_round(i: np.ndarray, p: np.ndarray, w: np.uint32) -> np.ndarray:
     """One pass of Kensler's invertible hash on the low bits selected by ``w``."""
     i = i ^ p
+    low = np.empty_like(i)           # one scratch array for every (i & w) >> k
+
+    def fold(shift):
+        np.bitwise_and(i, w, out=low)
+        np.right_shift(low, _U32(shift), out=low)
+        np.bitwise_xor(i, low, out=i)
     i *= _U32(0xE170893D)
     i ^= p >> _U32(16)
-    i ^= (i & w) >> _U32(4)
+    fold(4)
     i ^= p >> _U32(8)
     i *= _U32(0x0929EB3F)
     i ^= p >> _U32(23)
-    i ^= (i & w) >> _U32(1)
+    fold(1)
     i *= _U32(1) | (p >> _U32(27))
     i *= _U32(0x6935FA69)
-    i ^= (i & w) >> _U32(11)
+    fold(11)
     i *= _U32(0x74DCB303)
-    i ^= (i & w) >> _U32(2)
+    fold(2)
     i *= _U32(0x9E501CC3)
-    i ^= (i & w) >> _U32(2)
+    fold(2)
     i *= _U32(0xC860A3DF)
     i &= w
-    i ^= i >> _U32(5)
+    np.right_shift(i, _U32(5), out=low)
+    i ^= low
     return i
 
 
@@ -61,16 +68,22 @@ def permute(index: np.ndarray, length: int, pattern: np.ndarray) -> np.ndarray:
 
 def randfloat(index: np.ndarray, pattern: np.ndarray) -> np.ndarray:
     """Kensler's hashed uniform in [0, 1), returned in double precision (i / 2**32)."""
-    i = np.asarray(index, _U32) ^ np.asarray(pattern, _U32)
-    i ^= i >> _U32(17)
-    i ^= i >> _U32(10)
+    pattern = np.asarray(pattern, _U32)
+    i = np.asarray(index, _U32) ^ pattern
+    low = np.empty_like(i)
+
+    def fold(shift):
+        np.right_shift(i, _U32(shift), out=low)
+        np.bitwise_xor(i, low, out=i)
+    fold(17)
+    fold(10)
     i *= _U32(0xB36534E5)
-    i ^= i >> _U32(12)
-    i ^= i >> _U32(21)
+    fold(12)
+    fold(21)
     i *= _U32(0x93FC4795)
     i ^= _U32(0xDF6E307F)
-    i ^= i >> _U32(17)
-    i *= _U32(1) | (np.asarray(pattern, _U32) >> _U32(18))
+    fold(17)
+    i *= _U32(1) | (pattern >> _U32(18))
     return i * (1.0 / 2.0**32)
 
 
@@ -122,14 +135,19 @@ def cmj(n, dim=2, *, rng=None, batch=None):
         raise ValueError(f"n must be below 2**32 for sampler 'cmj', got {n}")
     count = batch or 1
     m, q = balanced_factors(n, 2)
-    p = as_generator(rng).integers(1, 2**32, size=(count, 1), dtype=np.uint64).astype(_U32)
-    s = permute(np.arange(n, dtype=_U32)[None, :], n, p * _U32(0x51633E2D))
+    p = as_generator(rng).integers(1, 2**32, size=(1, count), dtype=np.uint64).astype(_U32)
+    # patterns along the last axis: every array operation runs over one long row per
+    # point index instead of a 16-long row per pattern
+    s = permute(np.arange(n, dtype=_U32)[:, None], n, p * _U32(0x51633E2D))     # (n, count)
     column, row = s % _U32(m), s // _U32(m)
-    sx = permute(column, m, p * _U32(0xA511E9B3))
-    sy = permute(row, q, p * _U32(0x63D83595))
+    # the shuffles take m and q distinct values per pattern: hash those, then look up
+    sx = np.take_along_axis(permute(np.arange(m, dtype=_U32)[:, None], m, p * _U32(0xA511E9B3)),
+                            column.astype(np.intp), axis=0)
+    sy = np.take_along_axis(permute(np.arange(q, dtype=_U32)[:, None], q, p * _U32(0x63D83595)),
+                            row.astype(np.intp), axis=0)
     jx = randfloat(s, p * _U32(0xA399D265))
     jy = randfloat(s, p * _U32(0x711AD6A5))
     points = np.empty((count, n, 2))
-    points[..., 0] = (column + (sy + jx) / q) / m
-    points[..., 1] = (row + (sx + jy) / m) / q
+    points[..., 0] = ((column + (sy + jx) / q) / m).T
+    points[..., 1] = ((row + (sx + jy) / m) / q).T
     return finish(points, batch)

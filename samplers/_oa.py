@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+from functools import lru_cache
 from math import isqrt
 
 import numpy as np
 
 from ._galois import field_tables, prime_power
 from ._source import CompiledForm
-from ._stratified import _random_permutations
+from ._qmc import _random_permutations_small
 from ._validate import as_generator, check_batch, check_int, finish
 
 VARIANTS = ("multi-jittered", "jittered")
@@ -58,9 +59,27 @@ def oa_draws(gen, count, n, dim, variant="multi-jittered"):
     per column, (multi-jittered) a permutation of the s fine offsets per coarse stratum
     and column, then the uniforms."""
     s = max(oa_levels(n), 1)
-    levels = _random_permutations(gen, (count, dim), s)
-    offsets = _random_permutations(gen, (count, dim, s), s) if variant == "multi-jittered" else None
+    # up to 7 levels a permutation is one draw from the table of all s! (most
+    # per-pixel counts: 16, 25, 49 samples), above that random keys sorted
+    levels = _random_permutations_small(gen, (count, dim), s).astype(np.intp)
+    offsets = None
+    if variant == "multi-jittered":
+        offsets = _random_permutations_small(gen, (count, dim, s), s).astype(np.intp)
     return levels, offsets, gen.random((count, n, dim))
+
+
+@lru_cache(maxsize=64)
+def _runs(s, dim):
+    """The Bose array (n, dim) and each run's rank among the runs of its coarse stratum
+    in every column (run order), read-only."""
+    array = bose_array(s, dim)
+    rank = np.empty_like(array)
+    for j in range(dim):
+        order = np.argsort(array[:, j], kind="stable")
+        rank[order, j] = np.tile(np.arange(s), s)
+    array.setflags(write=False)
+    rank.setflags(write=False)
+    return array, rank
 
 
 def oa_build(draws, n, dim):
@@ -70,20 +89,19 @@ def oa_build(draws, n, dim):
     if n == 1:
         return finish(uniforms.copy(), count)
     s = isqrt(n)
-    array = bose_array(s, dim)                                   # (n, dim)
-    pattern, cols = np.arange(count)[:, None, None], np.arange(dim)[None, None, :]
-    coarse = levels[pattern, cols, array[None, :, :]]            # (count, n, dim)
-    if offsets is None:
-        points = (coarse + uniforms) / s
-    else:
-        # every coarse stratum of a column holds s runs (strength 2): rank them within
-        # it, in run order, and give rank t the stratum's fine offset offsets[.., t]
-        rank = np.empty((n, dim), dtype=np.intp)
-        for j in range(dim):
-            order = np.argsort(array[:, j], kind="stable")
-            rank[order, j] = np.tile(np.arange(s), s)
-        fine = offsets[pattern, cols, coarse, rank[None, :, :]]
-        points = ((coarse * s + fine) + uniforms) / n
+    array, rank = _runs(s, dim)
+    points = np.empty_like(uniforms)
+    for j in range(dim):
+        # the same s levels in every pattern: gathers along the last axis by one index
+        coarse = np.take(levels[:, j, :], array[:, j], axis=1)             # (count, n)
+        if offsets is None:
+            points[:, :, j] = (coarse + uniforms[:, :, j]) / s
+            continue
+        # every coarse stratum of a column holds s runs (strength 2): the run of rank t
+        # in the stratum of unpermuted level a takes offsets[.., a, t], a permutation of
+        # the s fine offsets drawn for that stratum
+        fine = np.take(offsets[:, j].reshape(count, s * s), array[:, j] * s + rank[:, j], axis=1)
+        points[:, :, j] = ((coarse * s + fine) + uniforms[:, :, j]) / n
     return finish(points, count)
 
 
