@@ -41,6 +41,9 @@ SCENE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "peer_scene
 PAIRS = (("uniform", "shuffled", "independent"), ("jittered", "shuffled", "stratified"),
          ("multijitter", "shuffled", "multijitter"), ("oa", "joint", "orthogonal"))
 SPEED_SPPS = (16, 256)
+# each program's fastest CPU option: samplab's compiled kernels (which 'auto' would skip
+# below 2^23 rays in a process that has not loaded them yet), Mitsuba's LLVM variant
+ENGINE = "numba"
 ERROR_SPPS = (16, 25, 256, 289)
 # samplab's samplers in the error table: 'shuffled' pairs pixel and lens patterns at
 # random, 'joint' draws the 4D pattern at once
@@ -114,18 +117,12 @@ def samplab_rows(scene, reference, spps, trials, samplers=SAMPLAB_SAMPLERS):
             if not registry.info(sampler).accepts(spp):
                 continue
             images, seconds, _ = _timed_trials(
-                lambda seed: render(scene, sampler, spp, strategy=strategy, rng=seed), trials)
-            rows.append({"program": "samplab", "variant": "numba" if _numba() else "numpy",
+                lambda seed: render(scene, sampler, spp, strategy=strategy, rng=seed, engine=ENGINE), trials)
+            rows.append({"program": "samplab", "variant": ENGINE,
                          "sampler": _label(sampler, strategy), "spp_asked": spp, "spp_used": spp,
                          "seconds": seconds, "rays_per_s": pixels * spp / seconds,
                          **score(images, reference)})
     return rows
-
-
-def _numba():
-    from samplers import kernels
-
-    return kernels.available()
 
 
 def _mitsuba_renderer(scene, sampler, spp):
@@ -173,7 +170,7 @@ def speed_cells(scene, reference, spps, rounds, pairs=PAIRS):
             theirs_once, used = _mitsuba_renderer(scene, theirs, spp)
 
             def ours_once(seed, ours=ours, strategy=strategy, used=used):
-                return render(scene, ours, used, strategy=strategy, rng=seed)
+                return render(scene, ours, used, strategy=strategy, rng=seed, engine=ENGINE)
             ours_once(10_000), theirs_once(10_000)          # warm-up: compile, JIT, caches
             times = {"samplab": [], "mitsuba": []}
             images = {"samplab": [], "mitsuba": []}

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._factor import balanced_factors
+from ._source import CompiledForm
 from ._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
 
 _U32 = np.uint32
@@ -133,9 +134,19 @@ def cmj(n, dim=2, *, rng=None, batch=None):
     check_dim_allowed(dim, (2,), "cmj")
     if n >= 2**32:
         raise ValueError(f"n must be below 2**32 for sampler 'cmj', got {n}")
-    count = batch or 1
+    points = _cmj_build(_cmj_draws(as_generator(rng), batch or 1, n, dim), n, dim)
+    return points if batch else points[0]
+
+
+def _cmj_draws(gen, count, n, dim):
+    """cmj's only draw: each pattern's index in [1, 2**32), uint32 (1, count)."""
+    check_dim_allowed(dim, (2,), "cmj")
+    return gen.integers(1, 2**32, size=(1, count), dtype=np.uint64).astype(_U32)
+
+
+def _cmj_build(p, n, dim):
+    count = p.shape[1]
     m, q = balanced_factors(n, 2)
-    p = as_generator(rng).integers(1, 2**32, size=(1, count), dtype=np.uint64).astype(_U32)
     # patterns along the last axis: every array operation runs over one long row per
     # point index instead of a 16-long row per pattern
     s = permute(np.arange(n, dtype=_U32)[:, None], n, p * _U32(0x51633E2D))     # (n, count)
@@ -150,4 +161,7 @@ def cmj(n, dim=2, *, rng=None, batch=None):
     points = np.empty((count, n, 2))
     points[..., 0] = ((column + (sy + jx) / q) / m).T
     points[..., 1] = ((row + (sx + jy) / m) / q).T
-    return finish(points, batch)
+    return finish(points, count)
+
+
+CMJ_FORM = CompiledForm(_cmj_draws, _cmj_build)

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 
+from ._source import CompiledForm
 from ._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
 
 # Fixed seed of the base search: the base for each n is the same in every process.
@@ -153,19 +154,32 @@ def nqueens(n, dim=2, *, rng=None, batch=None):
     True
     """
     n, dim, batch = check_int(n, "n"), check_int(dim, "dim"), check_batch(batch)
+    points = _nqueens_build(_nqueens_draws(as_generator(rng), batch or 1, n, dim), n, dim)
+    return points if batch else points[0]
+
+
+def _nqueens_draws(gen, count, n, dim):
+    """nqueens' draws: the cyclic shifts, the flips and transposition, the jitter."""
     check_dim_allowed(dim, (2,), "nqueens")
-    base, _ = nqueens_base(n)
-    gen = as_generator(rng)
-    count = batch or 1
+    nqueens_base(n)                          # refuses 2 and 3 before any draw
     shift = gen.integers(0, n, size=(count, 2, 1))
     flips = gen.integers(0, 2, size=(count, 3, 1)).astype(bool)
+    return shift, flips, gen.random((count, n, 2))
+
+
+def _nqueens_build(draws, n, dim):
+    shift, flips, jitter = draws
+    base, _ = nqueens_base(n)
     rows = (np.arange(n) + shift[:, 0]) % n
     cols = (base + shift[:, 1]) % n
     rows = np.where(flips[:, 0], n - 1 - rows, rows)
     cols = np.where(flips[:, 1], n - 1 - cols, cols)
     rows, cols = np.where(flips[:, 2], cols, rows), np.where(flips[:, 2], rows, cols)
-    points = gen.random((count, n, 2))
+    points = jitter.copy()
     points[..., 0] += rows
     points[..., 1] += cols
     points /= n
-    return finish(points, batch)
+    return finish(points, len(points))
+
+
+NQUEENS_FORM = CompiledForm(_nqueens_draws, _nqueens_build)

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._source import CompiledForm
 from ._validate import as_generator, check_batch, check_int, finish
 
 _TWO32 = 2.0**32
@@ -141,11 +142,24 @@ def sobol(n, dim=2, *, rng=None, batch=None):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
             return finish(engine.random(n)[None], None)
+    return _sobol_build(_sobol_draws(gen, batch, n, dim), n, dim)
+
+
+def _sobol_draws(gen, count, n, dim):
+    """A batch's draws: the scramble matrices' columns, then the digital shifts."""
+    if dim > 21201:
+        raise ValueError(f"dim must be <= 21201 for sampler 'sobol', got {dim}")
     bits = max((n - 1).bit_length(), 1)
-    columns = _lms_columns(gen, (batch, dim), bits)
-    shift = gen.integers(0, 2**32, size=(batch, 1, dim), dtype=np.uint64).astype(np.uint32)
+    columns = _lms_columns(gen, (count, dim), bits)
+    shift = gen.integers(0, 2**32, size=(count, 1, dim), dtype=np.uint64).astype(np.uint32)
+    return columns, shift
+
+
+def _sobol_build(draws, n, dim):
+    columns, shift = draws
+    bits = columns.shape[-1]
     scrambled = scrambled_sobol_u32(n, _sobol_direction_numbers(dim, bits), columns, shift)
-    return finish(scrambled * (1.0 / _TWO32), batch)
+    return finish(scrambled * (1.0 / _TWO32), len(columns))
 
 
 def _first_primes(count: int) -> list[int]:
@@ -214,24 +228,49 @@ def halton(n, dim=2, *, rng=None, batch=None):
         from scipy.stats import qmc
 
         return finish(qmc.Halton(dim, scramble=True, rng=gen).random(n)[None], None)
+    return _halton_build(_halton_draws(gen, batch, n, dim), n, dim)
+
+
+def _halton_digits(base, n):
+    """(positions, explicit): scipy's digit count for ``base`` and how many of those
+    digits vary over the indices below n."""
+    positions = max(math.ceil(54 / math.log2(base)) - 1, 1)
+    explicit = 1
+    while base**explicit < n and explicit < positions:
+        explicit += 1
+    return positions, explicit
+
+
+def _halton_draws(gen, count, n, dim):
+    """Per dimension: the digit permutations of the varying positions, then the
+    random digits of the rest."""
+    draws = []
+    for base in _first_primes(dim):
+        positions, explicit = _halton_digits(base, n)
+        perms = _random_permutations_small(gen, (count, explicit), base)        # (count, L, b)
+        draws.append((perms, gen.integers(0, base, size=(count, positions - explicit))))
+    return draws
+
+
+def _halton_build(draws, n, dim):
+    count = len(draws[0][0])
     index = np.arange(n)
-    points = np.empty((batch, n, dim))
-    for axis, base in enumerate(_first_primes(dim)):
-        positions = max(math.ceil(54 / math.log2(base)) - 1, 1)   # scipy's digit count
-        explicit = 1                     # digit positions that vary over indices < n
-        while base**explicit < n and explicit < positions:
-            explicit += 1
+    points = np.empty((count, n, dim))
+    for axis, (base, (perms, tail_digits)) in enumerate(zip(_first_primes(dim), draws)):
+        positions, explicit = _halton_digits(base, n)
         weights = float(base) ** -(np.arange(positions) + 1.0)
-        perms = _random_permutations_small(gen, (batch, explicit), base)        # (batch, L, b)
         # One-hot digit matrix: point i picks perms[l, digit_l(i)] at every position l,
-        # so all points of all patterns come out of one (batch, L*b) @ (L*b, n) product.
+        # so all points of all patterns come out of one (count, L*b) @ (L*b, n) product.
         digits = (index[:, None] // base ** np.arange(explicit)) % base        # (n, L)
         onehot = (digits.T[:, None, :] == np.arange(base)[None, :, None])       # (L, b, n)
-        contrib = (perms * weights[:explicit, None]).reshape(batch, explicit * base)
+        contrib = (perms * weights[:explicit, None]).reshape(count, explicit * base)
         points[..., axis] = contrib @ onehot.reshape(explicit * base, n).astype(np.float64)
-        tail = gen.integers(0, base, size=(batch, positions - explicit)) @ weights[explicit:]
-        points[..., axis] += tail[:, None]
-    return finish(points, batch)
+        points[..., axis] += (tail_digits @ weights[explicit:])[:, None]
+    return finish(points, count)
+
+
+SOBOL_FORM = CompiledForm(_sobol_draws, _sobol_build)
+HALTON_FORM = CompiledForm(_halton_draws, _halton_build)
 
 
 def _poisson_one(gen: np.random.Generator, n: int, dim: int) -> np.ndarray:

@@ -5,14 +5,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-from ._cmj import cmj
-from ._nqueens import nqueens
+from ._cmj import CMJ_FORM, cmj
+from ._nqueens import NQUEENS_FORM, nqueens
 from ._oa import OA_FORM, OA_JITTERED_FORM, oa, oa_accepts, oa_jittered
 from ._owen import SOBOL_OWEN_FORM, sobol_owen
 from ._pmj import PMJ02_FORM, pmj02
-from ._qmc import halton, poisson, sobol
+from ._qmc import HALTON_FORM, SOBOL_FORM, halton, poisson, sobol
 from ._source import CompiledForm
-from ._stratified import JITTERED_FORM, UNIFORM_FORM, grid4d, jittered, multijitter, nrooks, uniform
+from ._stratified import (JITTERED_FORM, MULTIJITTER_FORM, NROOKS_FORM, UNIFORM_FORM, grid4d, jittered,
+                          multijitter, nrooks, uniform)
 
 
 @dataclass(frozen=True)
@@ -101,8 +102,12 @@ def names() -> list[str]:
     return list(_REGISTRY)
 
 
-_FORMS = {"uniform": UNIFORM_FORM, "jittered": JITTERED_FORM, "sobol-owen": SOBOL_OWEN_FORM,
-          "pmj02": PMJ02_FORM, "oa": OA_FORM, "oa-jittered": OA_JITTERED_FORM}
+# every built-in sampler but poisson (serial dart throwing inside scipy, whose draws
+# cannot be taken apart from its points)
+_FORMS = {"uniform": UNIFORM_FORM, "jittered": JITTERED_FORM, "nrooks": NROOKS_FORM,
+          "nqueens": NQUEENS_FORM, "multijitter": MULTIJITTER_FORM, "cmj": CMJ_FORM,
+          "grid4d": JITTERED_FORM, "sobol": SOBOL_FORM, "sobol-owen": SOBOL_OWEN_FORM,
+          "pmj02": PMJ02_FORM, "halton": HALTON_FORM, "oa": OA_FORM, "oa-jittered": OA_JITTERED_FORM}
 _SIZES = {"nqueens": lambda n: n not in (2, 3), "oa": oa_accepts, "oa-jittered": oa_accepts}
 _BUILTIN = [
     ("uniform", uniform, "independent uniform points", "-", 2, None, True),

@@ -190,15 +190,26 @@ def nrooks(n, dim=2, *, rng=None, batch=None):
     [0, 1, 2, 3, 4, 5, 6, 7]
     """
     n, dim, batch = check_int(n, "n"), check_int(dim, "dim"), check_batch(batch)
-    gen = as_generator(rng)
-    count = batch or 1
-    points = gen.random((count, n, dim))
+    points = _nrooks_build(_nrooks_draws(as_generator(rng), batch or 1, n, dim), n, dim)
+    return points if batch else points[0]
+
+
+def _nrooks_draws(gen, count, n, dim):
+    """nrooks' draws: the jitter (count, n, dim), then a permutation of the n intervals
+    per pattern and dimension after the first."""
+    jitter = gen.random((count, n, dim))
+    perms = _random_permutations(gen, (count, dim - 1), n) if dim > 1 else None
+    return jitter, perms
+
+
+def _nrooks_build(draws, n, dim):
+    jitter, perms = draws
+    points = jitter.copy()
     points[..., 0] += np.arange(n)
-    if dim > 1:
-        perms = _random_permutations(gen, (count, dim - 1), n)
+    if perms is not None:
         points[..., 1:] += perms.transpose(0, 2, 1)
     points /= n
-    return finish(points, batch)
+    return finish(points, len(points))
 
 
 def multijitter(n, dim=2, *, rng=None, batch=None):
@@ -240,15 +251,31 @@ def multijitter(n, dim=2, *, rng=None, batch=None):
     """
     n, dim, batch = check_int(n, "n"), check_int(dim, "dim"), check_batch(batch)
     check_dim_allowed(dim, (2,), "multijitter")
-    gen = as_generator(rng)
-    count = batch or 1
+    points = _multijitter_build(_multijitter_draws(as_generator(rng), batch or 1, n, dim), n, dim)
+    return points if batch else points[0]
+
+
+def _multijitter_draws(gen, count, n, dim):
+    """multijitter's draws: a permutation per column, one per row, then the jitter."""
+    check_dim_allowed(dim, (2,), "multijitter")
+    m, q = balanced_factors(n, 2)
+    pi = _random_permutations(gen, (count, m), q)                      # [b, i, j]
+    sigma = _random_permutations(gen, (count, q), m)                   # [b, j, i]
+    return pi, sigma, gen.random((count, n, 2))
+
+
+def _multijitter_build(draws, n, dim):
+    pi, sigma, jitter = draws
+    count = len(jitter)
     m, q = balanced_factors(n, 2)
     column = np.arange(m).reshape(m, 1)
     row = np.arange(q).reshape(1, q)
-    pi = _random_permutations(gen, (count, m), q)                      # [b, i, j]
-    sigma = _random_permutations(gen, (count, q), m).transpose(0, 2, 1)  # [b, i, j]
-    points = gen.random((count, n, 2))
+    points = jitter.copy()
     points[..., 0] += (column * q + pi).reshape(count, n)
-    points[..., 1] += (row * m + sigma).reshape(count, n)
+    points[..., 1] += (row * m + sigma.transpose(0, 2, 1)).reshape(count, n)
     points /= n
-    return finish(points, batch)
+    return finish(points, count)
+
+
+NROOKS_FORM = CompiledForm(_nrooks_draws, _nrooks_build)
+MULTIJITTER_FORM = CompiledForm(_multijitter_draws, _multijitter_build)
