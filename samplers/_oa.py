@@ -9,7 +9,7 @@ import numpy as np
 
 from ._galois import field_tables, prime_power
 from ._source import CompiledForm
-from ._qmc import _random_permutations_small
+from ._permutations import compiled_decode, permutation_draws, permutations_from_draws
 from ._validate import as_generator, check_batch, check_int, finish
 
 VARIANTS = ("multi-jittered", "jittered")
@@ -59,12 +59,9 @@ def oa_draws(gen, count, n, dim, variant="multi-jittered"):
     per column, (multi-jittered) a permutation of the s fine offsets per coarse stratum
     and column, then the uniforms."""
     s = max(oa_levels(n), 1)
-    # up to 7 levels a permutation is one draw from the table of all s! (most
-    # per-pixel counts: 16, 25, 49 samples), above that random keys sorted
-    levels = _random_permutations_small(gen, (count, dim), s).astype(np.intp)
-    offsets = None
-    if variant == "multi-jittered":
-        offsets = _random_permutations_small(gen, (count, dim, s), s).astype(np.intp)
+    # up to 20 levels (400 samples) a permutation is one integer code
+    levels = permutation_draws(gen, (count, dim), s)
+    offsets = permutation_draws(gen, (count, dim, s), s) if variant == "multi-jittered" else None
     return levels, offsets, gen.random((count, n, dim))
 
 
@@ -84,11 +81,13 @@ def _runs(s, dim):
 
 def oa_build(draws, n, dim):
     """The points of `oa` from its draws (`oa_draws`), (count, n, dim)."""
-    levels, offsets, uniforms = draws
+    codes_levels, codes_offsets, uniforms = draws
     count = len(uniforms)
     if n == 1:
         return finish(uniforms.copy(), count)
     s = isqrt(n)
+    levels = permutations_from_draws(codes_levels, s)
+    offsets = None if codes_offsets is None else permutations_from_draws(codes_offsets, s)
     array, rank = _runs(s, dim)
     points = np.empty_like(uniforms)
     for j in range(dim):
@@ -170,5 +169,20 @@ def _checked_draws(variant):
     return draw
 
 
-OA_FORM = CompiledForm(_checked_draws("multi-jittered"), oa_build)
-OA_JITTERED_FORM = CompiledForm(_checked_draws("jittered"), oa_build)
+def _compiled_build(draws, n, dim):
+    """oa_build by `samplers.kernels.oa_points` (the same arithmetic, one pass)."""
+    from .kernels import oa_points
+
+    codes_levels, codes_offsets, uniforms = draws
+    if n == 1:
+        return oa_build(draws, n, dim)
+    s = isqrt(n)
+    array, rank = _runs(s, dim)
+    levels = compiled_decode(codes_levels, s)
+    multi = codes_offsets is not None
+    offsets = compiled_decode(codes_offsets, s) if multi else np.zeros((1, 1, 1, 1), np.intp)
+    return oa_points(levels, offsets, uniforms, array, rank, s, multi)
+
+
+OA_FORM = CompiledForm(_checked_draws("multi-jittered"), _compiled_build)
+OA_JITTERED_FORM = CompiledForm(_checked_draws("jittered"), _compiled_build)

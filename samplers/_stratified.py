@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from ._factor import balanced_factors
+from ._permutations import compiled_decode, permutation_draws, permutations_from_draws
 from ._source import CompiledForm
 from ._validate import ONE_MINUS, as_generator, check_batch, check_dim_allowed, check_int, finish
 
@@ -256,18 +257,20 @@ def multijitter(n, dim=2, *, rng=None, batch=None):
 
 
 def _multijitter_draws(gen, count, n, dim):
-    """multijitter's draws: a permutation per column, one per row, then the jitter."""
+    """multijitter's draws: a permutation per column, one per row (up to 20 elements
+    one integer code each, `samplers._permutations`), then the jitter."""
     check_dim_allowed(dim, (2,), "multijitter")
     m, q = balanced_factors(n, 2)
-    pi = _random_permutations(gen, (count, m), q)                      # [b, i, j]
-    sigma = _random_permutations(gen, (count, q), m)                   # [b, j, i]
+    pi = permutation_draws(gen, (count, m), q)                         # [b, i] -> j
+    sigma = permutation_draws(gen, (count, q), m)                      # [b, j] -> i
     return pi, sigma, gen.random((count, n, 2))
 
 
 def _multijitter_build(draws, n, dim):
-    pi, sigma, jitter = draws
+    codes_pi, codes_sigma, jitter = draws
     count = len(jitter)
     m, q = balanced_factors(n, 2)
+    pi, sigma = permutations_from_draws(codes_pi, q), permutations_from_draws(codes_sigma, m)
     column = np.arange(m).reshape(m, 1)
     row = np.arange(q).reshape(1, q)
     points = jitter.copy()
@@ -278,4 +281,12 @@ def _multijitter_build(draws, n, dim):
 
 
 NROOKS_FORM = CompiledForm(_nrooks_draws, _nrooks_build)
-MULTIJITTER_FORM = CompiledForm(_multijitter_draws, _multijitter_build)
+def _multijitter_compiled(draws, n, dim):
+    from .kernels import multijitter_points
+
+    codes_pi, codes_sigma, jitter = draws
+    m, q = balanced_factors(n, 2)
+    return multijitter_points(compiled_decode(codes_pi, q), compiled_decode(codes_sigma, m), jitter)
+
+
+MULTIJITTER_FORM = CompiledForm(_multijitter_draws, _multijitter_compiled)

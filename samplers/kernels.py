@@ -8,7 +8,8 @@ computes from the same draws:
 
 - `stratum_coordinate`: one coordinate of `uniform` or `jittered` from its uniform;
 - `owen_coordinate`: one coordinate of `sobol_owen` from its Sobol digits and seed;
-- `pmj02_points`: whole `pmj02` patterns from its 53-bit draws.
+- `pmj02_points`: whole `pmj02` patterns from its 53-bit draws;
+- `coded_permutations`: permutations of up to 20 elements from their codes.
 """
 
 from __future__ import annotations
@@ -121,4 +122,61 @@ def pmj02_points(draws, xors):
         for i in range(n):
             out[p, i, 0] = min(float(points[i, 0]) * (1.0 / 2.0**_PMJ_BITS), ONE_MINUS)
             out[p, i, 1] = min(float(points[i, 1]) * (1.0 / 2.0**_PMJ_BITS), ONE_MINUS)
+    return out
+
+
+@jit
+def coded_permutations(codes, k):
+    """`samplers._permutations.permutations_from_draws` for k <= 20 codes, (rows, k)
+    int64 from ``codes`` (rows,) uint64: the same mixed-radix digits driving the same
+    Fisher-Yates swaps, one row at a time."""
+    out = np.empty((codes.shape[0], k), dtype=np.int64)
+    for r in range(codes.shape[0]):
+        for t in range(k):
+            out[r, t] = t
+        rest = codes[r]
+        for i in range(k - 1, 0, -1):
+            radix = np.uint64(i + 1)
+            j = np.int64(rest % radix)
+            rest = rest // radix
+            held = out[r, i]
+            out[r, i] = out[r, j]
+            out[r, j] = held
+    return out
+
+
+@jit
+def multijitter_points(pi, sigma, jitter):
+    """`multijitter`'s points from its column and row permutations pi (count, m, q),
+    sigma (count, q, m) and jitter (count, n, 2), with its arithmetic: (u + stratum)
+    / n, then clipped below 1."""
+    count, m, q = pi.shape
+    n = m * q
+    out = np.empty_like(jitter)
+    for c in range(count):
+        for i in range(m):
+            for j in range(q):
+                k = i * q + j
+                out[c, k, 0] = min((jitter[c, k, 0] + float(i * q + pi[c, i, j])) / n, ONE_MINUS)
+                out[c, k, 1] = min((jitter[c, k, 1] + float(j * m + sigma[c, j, i])) / n, ONE_MINUS)
+    return out
+
+
+@jit
+def oa_points(levels, offsets, uniforms, array, rank, s, multi):
+    """`oa`'s points from its level permutations (count, dim, s), fine-offset
+    permutations (count, dim, s, s; multi-jittered only), uniforms (count, n, dim) and
+    the Bose array with each run's rank in its stratum (n, dim)."""
+    count, n, dim = uniforms.shape
+    out = np.empty_like(uniforms)
+    for c in range(count):
+        for i in range(n):
+            for j in range(dim):
+                coarse = levels[c, j, array[i, j]]
+                if multi:
+                    fine = offsets[c, j, array[i, j], rank[i, j]]
+                    x = (float(coarse * s + fine) + uniforms[c, i, j]) / n
+                else:
+                    x = (float(coarse) + uniforms[c, i, j]) / s
+                out[c, i, j] = min(x, ONE_MINUS)
     return out
