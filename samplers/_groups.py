@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._permutations import random_permutations
 from ._stratified import uniform
 from ._validate import as_generator, check_batch, check_int
 
@@ -22,10 +23,10 @@ def _resolve(sampler):
 
 
 def random_orders(gen, count, n):
-    """``count`` independent uniformly random permutations of 0 .. n-1, (count, n) int."""
-    order = np.tile(np.arange(n), (count, 1))
-    gen.permuted(order, axis=1, out=order)
-    return order
+    """``count`` independent uniformly random permutations of 0 .. n-1, (count, n) int:
+    one exact integer code each up to n = 20 (`samplers._permutations`), numpy's
+    Fisher-Yates (`Generator.permuted`) above."""
+    return random_permutations(gen, (count,), n)
 
 
 def stratified_groups(n, groups, *, sampler="jittered", rng=None, pairing="shuffled", batch=None):
