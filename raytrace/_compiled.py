@@ -86,7 +86,7 @@ def draw_groups(groups, forms, spp, strategy, gen, count):
         draws = form.draw(gen, count, spp, dim)
         order = None
         if strategy == "shuffled" and index > 0 and form.permuted:
-            order = random_orders(gen, count, spp)
+            order = random_orders(gen, count, spp, compiled=True)
         drawn.append((draws, order))
     return drawn
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._permutations import random_permutations
+from ._permutations import compiled_decode, permutation_draws, permutations_from_draws
 from ._stratified import uniform
 from ._validate import as_generator, check_batch, check_int
 
@@ -22,11 +22,13 @@ def _resolve(sampler):
     return entry.function, entry.compiled is None or entry.compiled.permuted
 
 
-def random_orders(gen, count, n):
+def random_orders(gen, count, n, *, compiled=False):
     """``count`` independent uniformly random permutations of 0 .. n-1, (count, n) int:
     one exact integer code each up to n = 20 (`samplers._permutations`), numpy's
-    Fisher-Yates (`Generator.permuted`) above."""
-    return random_permutations(gen, (count,), n)
+    Fisher-Yates (`Generator.permuted`) above. ``compiled=True`` decodes the codes with
+    `samplers.kernels` (the same permutations, for compiled consumers)."""
+    draws = permutation_draws(gen, (count,), n)
+    return compiled_decode(draws, n) if compiled else permutations_from_draws(draws, n)
 
 
 def stratified_groups(n, groups, *, sampler="jittered", rng=None, pairing="shuffled", batch=None):
