@@ -58,3 +58,12 @@ def test_longer_permutations_come_from_numpy():
     perms = random_permutations(gen, (3, 2), 25)
     assert perms.shape == (3, 2, 25)
     assert np.array_equal(np.sort(perms, axis=-1), np.broadcast_to(np.arange(25), (3, 2, 25)))
+
+
+@given(n=st.integers(1, 40), count=st.integers(1, 20), seed=st.integers(0, 2**32))
+def test_random_orders_compiled_or_not_are_the_same_permutations(n, count, seed):
+    import samplers
+
+    a = samplers.random_orders(np.random.default_rng(seed), count, n)
+    b = samplers.random_orders(np.random.default_rng(seed), count, n, compiled=True)
+    assert np.array_equal(a, b) and a.shape == (count, n)
