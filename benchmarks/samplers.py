@@ -1,7 +1,8 @@
 """Time samplab's samplers against peers measured in the same run.
 
 1. 1,000,000 2D points per sampler against scipy.stats.qmc.LatinHypercube(d=2).
-2. Batched per-pixel patterns (batch=65536, n=16, dim=2) against `uniform`.
+2. Batched per-pixel patterns (batch=65536, n=16, dim=2) against `uniform`, the two
+   timed in alternation.
 
 Prints ratios (samplab time / peer time); smaller is faster. Run:
     python benchmarks/samplers.py
@@ -47,15 +48,19 @@ def main():
         print(f"{name:<12} {t * 1e3:9.1f} {t / lhs:7.2f}  {mark}")
 
     batch, spp = 65536, 16
-    base = best_of(lambda: samplers.uniform(spp, 2, rng=0, batch=batch))
-    print(f"\nbatch={batch}, n={spp}, dim=2; peer samplab uniform: {base * 1e3:.1f} ms")
+    print(f"\nbatch={batch}, n={spp}, dim=2; peer samplab uniform, timed in alternation with "
+          "each sampler (5 rounds, ratio of best times)")
     print(f"{'sampler':<12} {'ms':>9} {'x unif':>7}  target")
     for name in samplers.names():
         fn = samplers.get(name)
         count = 64 if name == "poisson" else batch
-        t = best_of(lambda: fn(spp, 2, rng=1, batch=count), repeats=3) * batch / count
-        mark = "(exempt, serial)" if name == "poisson" else f"<= 10  {'ok' if t / base <= 10 else 'MISSED'}"
-        print(f"{name:<12} {t * 1e3:9.1f} {t / base:7.2f}  {mark}")
+        times, base = [], []
+        for _ in range(1 if name == "poisson" else 5):
+            base.append(best_of(lambda: samplers.uniform(spp, 2, rng=0, batch=batch), repeats=1))
+            times.append(best_of(lambda: fn(spp, 2, rng=1, batch=count), repeats=1) * batch / count)
+        t, b = min(times), min(base)
+        mark = "(exempt, serial)" if name == "poisson" else f"<= 10  {'ok' if t / b <= 10 else 'MISSED'}"
+        print(f"{name:<12} {t * 1e3:9.1f} {t / b:7.2f}  {mark}")
 
 
 if __name__ == "__main__":
