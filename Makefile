@@ -32,6 +32,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/samplers.py
 	$(BIN)/python benchmarks/spectrum.py
 	$(BIN)/python benchmarks/render.py
+	$(BIN)/python benchmarks/kernel.py
 	$(BIN)/python benchmarks/table.py
 	$(BIN)/python benchmarks/sweep.py
 	$(BIN)/python benchmarks/pointset.py
