@@ -14,8 +14,6 @@ Run:
 
 from __future__ import annotations
 
-import time
-
 import _path  # noqa: F401  (must precede the samplers import)
 from _path import best_of, load_local  # noqa: E402
 import numpy as np  # noqa: E402
@@ -98,10 +96,11 @@ def main():
     forms = compiled_forms("uniform", "shuffled", groups)
     gen = np.random.default_rng(2)
     count = 65536 // spp
-    start = time.perf_counter()
-    for _ in range(rays // 65536):
-        draw_groups(groups, forms, spp, "shuffled", gen, count)
-    draws = (time.perf_counter() - start) / rays
+
+    def draw_all():
+        for _ in range(rays // 65536):
+            draw_groups(groups, forms, spp, "shuffled", gen, count)
+    draws = best_of(draw_all) / rays
     print(f"whole render (uniform, 256 x 256 x 256 spp, one thread): {whole * 1e9:.2f} ns a ray, of "
           f"which drawing its four uniforms {draws * 1e9:.2f} ns; the kernel's "
           f"{(whole - draws) * 1e9:.2f} ns reach {bound / (whole - draws):.0%} of the bound")
