@@ -358,8 +358,8 @@ def chart(result, path):
             ax.plot([r["seconds"] for r in rows], [r["rmse"] for r in rows], style, ms=5, label=label)
         ax.set(xscale="log", yscale="log", xlabel="seconds per render (256 x 256)",
                ylabel="RMSE against samplab's reference",
-               title=f"{scene['name']}: each line {min(r['spp_used'] for r in scene['rows'])} spp "
-                     f"(left) to {max(r['spp_used'] for r in scene['rows'])} spp (right)")
+               title=f"{scene['name']}: a line per sampler, "
+                     f"{', '.join(str(n) for n in sorted({r['spp_asked'] for r in scene['rows']}))} spp asked")
     handles, labels = axes[0][0].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncol=4, fontsize=9)
     save(fig, path)
