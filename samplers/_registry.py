@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 from ._cmj import CMJ_FORM, cmj
@@ -25,7 +25,10 @@ class SamplerInfo:
     ``compiled`` is the sampler's `CompiledForm` (its draws and the routine that
     builds points from them), or None where only the numpy function exists;
     ``sizes`` says which point counts it takes (a predicate of n; None: every n >= 1),
-    read through `accepts`.
+    read through `accepts`; ``claims`` what `samplab audit` checks beyond every
+    sampler's defaults (independent replicates, points in [0, 1), even projections,
+    and ``unbiased``): 'latin' (True, or 'power-of-two' for nets), 't_value' of
+    dimensions 0 and 1 at powers of two, 'progressive', 'randomization'.
     """
 
     name: str
@@ -37,6 +40,7 @@ class SamplerInfo:
     unbiased: bool = True
     compiled: CompiledForm | None = None
     sizes: Callable[[int], bool] | None = None
+    claims: dict = field(default_factory=dict)
 
     def accepts(self, n: int) -> bool:
         """Whether the sampler takes ``n`` points (an int >= 1)."""
@@ -47,7 +51,7 @@ _REGISTRY: dict[str, SamplerInfo] = {}
 
 
 def register(name, function, *, summary="", reference="", default_dim=2, dims=None,
-             unbiased=True, compiled=None, sizes=None, replace=False):
+             unbiased=True, compiled=None, sizes=None, claims=None, replace=False):
     """Register ``function(n, dim=2, *, rng=None, batch=None)`` under ``name``.
 
     ``compiled``, a `CompiledForm`, lets compiled consumers (the renderer's numba
@@ -74,8 +78,11 @@ def register(name, function, *, summary="", reference="", default_dim=2, dims=No
         raise TypeError(f"compiled must be a samplers.CompiledForm or None, got {compiled!r}")
     if name in _REGISTRY and not replace:
         raise ValueError(f"a sampler named {name!r} is already registered; pass replace=True")
+    defaults = {"replicates_independent": True, "in_unit_cube": True, "unbiased": unbiased,
+                "projections_even": True}
     _REGISTRY[name] = SamplerInfo(name, function, summary, reference, default_dim,
-                                  None if dims is None else tuple(dims), unbiased, compiled, sizes)
+                                  None if dims is None else tuple(dims), unbiased, compiled, sizes,
+                                  {**defaults, **(claims or {})})
 
 
 def unregister(name):
@@ -108,6 +115,12 @@ _FORMS = {"uniform": UNIFORM_FORM, "jittered": JITTERED_FORM, "nrooks": NROOKS_F
           "nqueens": NQUEENS_FORM, "multijitter": MULTIJITTER_FORM, "cmj": CMJ_FORM,
           "grid4d": JITTERED_FORM, "sobol": SOBOL_FORM, "sobol-owen": SOBOL_OWEN_FORM,
           "pmj02": PMJ02_FORM, "halton": HALTON_FORM, "oa": OA_FORM, "oa-jittered": OA_JITTERED_FORM}
+_NET = {"latin": "power-of-two", "t_value": 0, "progressive": True}
+_CLAIMS = {"nrooks": {"latin": True}, "nqueens": {"latin": True}, "multijitter": {"latin": True},
+           "cmj": {"latin": True}, "oa": {"latin": True},
+           "sobol": {**_NET, "randomization": "affine"},
+           "sobol-owen": {**_NET, "randomization": "owen"},
+           "pmj02": {**_NET, "randomization": "owen"}}
 _SIZES = {"nqueens": lambda n: n not in (2, 3), "oa": oa_accepts, "oa-jittered": oa_accepts}
 _BUILTIN = [
     ("uniform", uniform, "independent uniform points", "-", 2, None, True),
@@ -142,4 +155,4 @@ _BUILTIN = [
 for _args in _BUILTIN:
     register(_args[0], _args[1], summary=_args[2], reference=_args[3], default_dim=_args[4],
              dims=_args[5], unbiased=_args[6], compiled=_FORMS.get(_args[0]),
-             sizes=_SIZES.get(_args[0]))
+             sizes=_SIZES.get(_args[0]), claims=_CLAIMS.get(_args[0]))

@@ -1,0 +1,95 @@
+"""Audit a sampler or a point set against what it claims: stratification, progressive
+structure, randomisation, independent replicates, uniform marginals, even projections.
+
+Every check reads the points alone (docs/audit.md says how each is computed and how
+often it raises a false alarm); `audit_sampler` draws the replicates from the sampler
+with spawned seeds, so a sampler that ignores its seed shows identical replicates.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._claims import CLAIM_KEYS, evaluate_claims
+from ._projections import projections
+from ._randomization import randomization, xor_closed_fraction
+from ._replicates import in_unit_cube, replicate_independence, uniform_p
+from ._resolve import resolve_sampler
+from ._structure import latin, net_t, progressive, t_values
+
+__all__ = ["CLAIM_KEYS", "audit_points", "audit_sampler", "evaluate_claims", "in_unit_cube",
+           "latin", "net_t", "progressive", "projections", "randomization",
+           "replicate_independence", "resolve_sampler", "t_values", "uniform_p",
+           "xor_closed_fraction"]
+
+
+def _as_replicates(points):
+    data = np.asarray(points, dtype=np.float64)
+    if data.ndim == 2:
+        data = data[None]
+    if data.ndim != 3 or data.shape[1] < 1 or data.shape[2] < 1:
+        raise ValueError(f"points must have shape (n, d) or (R, n, d), got {np.shape(points)}")
+    if not np.all(np.isfinite(data)):
+        raise ValueError("points must be finite")
+    return data
+
+
+def audit_points(points, *, name="points", claims=None):
+    """The report card of replicates (R, n, d) (or one pattern (n, d)) as a dict:
+    ``{"sampler", "n", "dim", "replicates", "latin", "t_value", "progressive",
+    "randomization", "replicates_independent", "uniform_p", "in_unit_cube",
+    "projections", "claims"}``. ``claims`` (a dict of `CLAIM_KEYS`) are checked
+    against the measurements; None checks none."""
+    data = _as_replicates(points)
+    count, n, dim = data.shape
+    inside = in_unit_cube(data)
+    clipped = np.clip(data, 0.0, np.nextafter(1.0, 0.0))
+    per_replicate_latin = [latin(r) for r in clipped]
+    latin_all = [all(flags[k] for flags in per_replicate_latin) for k in range(dim)]
+    t_value = None
+    power = n >= 2 and n & (n - 1) == 0
+    if power and dim >= 2:
+        worst = {}
+        for r in clipped:
+            for pair, t in t_values(r).items():
+                worst[pair] = max(worst.get(pair, 0), t)
+        t_value = worst
+    prog = None
+    if dim >= 2 and n >= 2:
+        results = [progressive(r) for r in clipped]
+        prog = {"prefixes": all(p["prefixes"] for p in results),
+                "blocks": all(p["blocks"] for p in results)}
+    independent, details = (replicate_independence(clipped) if count > 1
+                            else (None, {"identical": None, "lag1": [], "limit": None}))
+    report = {
+        "sampler": name, "n": n, "dim": dim, "replicates": count,
+        "latin": latin_all, "t_value": t_value, "progressive": prog,
+        "randomization": randomization(clipped, is_net=bool(power and t_value is not None
+                                                            and min(t_value.values()) == 0)),
+        "replicates_independent": independent, "replicate_details": details,
+        "uniform_p": uniform_p(clipped), "in_unit_cube": inside,
+        "projections": projections(clipped) if dim >= 2 else {},
+    }
+    report["claims"] = evaluate_claims(report, claims or {})
+    return report
+
+
+def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0):
+    """Audit a registered name, ``module:function``, ``path.py:function`` or a callable
+    with the sampler signature: ``replicates`` patterns of ``n`` points in ``dim``
+    dimensions, each from its own seed spawned from ``rng``; a registered sampler's
+    claims are checked."""
+    from samplers import check_int
+
+    fn, name, info = resolve_sampler(sampler)
+    n = check_int(n, "n")
+    replicates = check_int(replicates, "replicates")
+    dim = (info.default_dim if info is not None else 2) if dim is None else check_int(dim, "dim")
+    if info is not None and not info.accepts(n):
+        fn(n, dim, rng=0)                     # the sampler's own words for its sizes
+    root = rng if isinstance(rng, np.random.SeedSequence) else np.random.SeedSequence(rng)
+    seeds = root.spawn(replicates)
+    data = np.stack([np.asarray(fn(n, dim, rng=np.random.default_rng(s)), dtype=np.float64)
+                     .reshape(n, dim) for s in seeds])
+    claims = info.claims if info is not None else {}
+    return audit_points(data, name=name, claims=claims)

@@ -1,0 +1,62 @@
+"""The audit as a report card a person reads in one screen (markdown) or as JSON."""
+
+from __future__ import annotations
+
+import json
+
+
+def _mark(holds):
+    return {True: "holds", False: "**FAILS**", None: "n/a"}[holds]
+
+
+def to_json(report):
+    return json.dumps(report, indent=1) + "\n"
+
+
+def to_markdown(report):
+    count = report["replicates"]
+    lines = [f"# Audit of `{report['sampler']}`: {count} replicate{'s' if count != 1 else ''} of "
+             f"{report['n']} points in {report['dim']} dimension{'s' if report['dim'] != 1 else ''}", ""]
+    claims = report["claims"]
+    if claims:
+        failed = [c["claim"] for c in claims if c["holds"] is False]
+        lines += ["**" + ("every claim holds" if not failed else
+                          f"{len(failed)} claim(s) fail: {', '.join(failed)}") + "**", "",
+                  "| claim | expected | measured | verdict |", "|---|---|---|---|"]
+        for c in claims:
+            lines.append(f"| {c['claim']} | {c['expected']} | {_short(c['measured'])} | {_mark(c['holds'])} |")
+        lines.append("")
+    t = report["t_value"]
+    prog = report["progressive"]
+    details = report["replicate_details"]
+    lines += ["| check | result |", "|---|---|",
+              f"| Latin (one point per 1/n interval), per dimension | {report['latin']} |",
+              f"| t-value of each 2D projection (base 2, n = 2^m) | {_short(t) if t is not None else 'n/a (n not a power of two)'} |",
+              f"| power-of-two prefixes / aligned blocks are (0, m, 2)-nets | {_progressive(prog)} |",
+              f"| randomisation | {report['randomization']} |",
+              "| replicates independent | " + ("n/a (one replicate)" if count == 1 else
+              f"{report['replicates_independent']} (identical: {details['identical']}, lag-1 "
+              f"correlations {_short(details['lag1'])}, limit {_short(details['limit'])})") + " |",
+              f"| uniform marginals, smallest KS p-value | {report['uniform_p']:.3g} |",
+              f"| every point in [0, 1) | {report['in_unit_cube']} |"]
+    flagged = [pair for pair, p in report["projections"].items() if p["flagged"]]
+    if report["projections"]:
+        worst = max(report["projections"].items(), key=lambda item: item[1]["star"])
+        lines.append(f"| 2D projections: worst star discrepancy | {worst[0]}: {worst[1]['star']:.4f}"
+                     f"{'; flagged: ' + ', '.join(flagged) if flagged else ''} |")
+    lines.append("")
+    return "\n".join(lines)
+
+
+def _progressive(prog):
+    return "n/a" if prog is None else f"{prog['prefixes']} / {prog['blocks']}"
+
+
+def _short(value):
+    if isinstance(value, float):
+        return f"{value:.3g}"
+    if isinstance(value, list):
+        return "[" + ", ".join(_short(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return ", ".join(f"{k}: {_short(v)}" for k, v in value.items())
+    return str(value)

@@ -1,0 +1,66 @@
+"""Stratification read off the points: Latin hypercube per dimension, the t-value of
+base-2 2D projections, and the progressive (t, s)-sequence structure."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+
+def latin(points):
+    """One bool per dimension: every interval [k/n, (k+1)/n) holds exactly one point."""
+    n = len(points)
+    cells = np.floor(points * n).astype(np.int64)
+    return [bool(np.array_equal(np.sort(np.clip(column, 0, n - 1)), np.arange(n)))
+            for column in cells.T]
+
+
+def _digits(points, m):
+    """The first m binary digits of each coordinate, as integers below 2^m."""
+    return np.clip(np.floor(points * 2.0**m).astype(np.int64), 0, 2**m - 1)
+
+
+def net_t(x, y, m):
+    """The smallest t for which the 2^m points (digits x, y below 2^m) form a
+    (t, m, 2)-net in base 2: every elementary interval of area 2^(t - m),
+    [a 2^-i, (a+1) 2^-i) x [b 2^-j, (b+1) 2^-j) with i + j = m - t, holds 2^t points."""
+    for t in range(m + 1):
+        if all(np.all(np.bincount((x >> (m - i)) << (m - t - i) | (y >> (m - (m - t - i))),
+                                  minlength=2 ** (m - t)) == 2**t)
+               for i in range(m - t + 1)):
+            return t
+    return m                                          # pragma: no cover - t = m always holds
+
+
+def t_values(points):
+    """{"i,j": t} for every pair of dimensions of 2^m points (None if n is not a power
+    of two)."""
+    n, d = points.shape
+    m = n.bit_length() - 1
+    if n != 2**m:
+        return None
+    digits = _digits(points, m)
+    return {f"{i},{j}": net_t(digits[:, i], digits[:, j], m)
+            for i, j in itertools.combinations(range(d), 2)}
+
+
+def progressive(points, t=0, dims=(0, 1)):
+    """{"prefixes", "blocks"}: whether every power-of-two prefix, and every aligned
+    power-of-two block [k 2^m, (k+1) 2^m), of the sequence is a (t, m, 2)-net in the
+    two dimensions ``dims`` (a (t, 2)-sequence has both)."""
+    n = len(points)
+    x_all, y_all = points[:, dims[0]], points[:, dims[1]]
+    prefixes = blocks = True
+    m = 0
+    while 2**m <= n:
+        size = 2**m
+        for start in range(0, n - size + 1, size):
+            x = _digits(x_all[start:start + size], m)
+            y = _digits(y_all[start:start + size], m)
+            good = net_t(x, y, m) <= t
+            if start == 0:
+                prefixes &= good
+            blocks &= good
+        m += 1
+    return {"prefixes": bool(prefixes), "blocks": bool(blocks)}

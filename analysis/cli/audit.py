@@ -1,0 +1,73 @@
+"""``samplab audit``: a sampler's or a point set's report card against its claims."""
+
+from __future__ import annotations
+
+import os
+
+from ._options import add_format, add_seed
+
+POINT_SUFFIXES = (".npy", ".csv", ".txt", ".pts", ".utk", ".dat")
+
+
+def add_commands(commands):
+    audit = commands.add_parser(
+        "audit", help="check a sampler (or point files) against what it claims: Latin, "
+        "t-values, progressive nets, randomisation, independent replicates, projections")
+    audit.add_argument("target", nargs="+", help="a registered name, module:function or "
+                       "path/to/file.py:function; or point files (.npy (n, d) or (R, n, d), "
+                       ".csv, UTK or PSA text), one replicate a file")
+    audit.add_argument("--n", type=int, default=64, help="points per replicate (default: 64)")
+    audit.add_argument("--dim", type=int, default=None,
+                       help="dimensions (default: the sampler's, 2 for most)")
+    audit.add_argument("--replicates", type=int, default=32,
+                       help="independent replicates, each from its own seed (default: 32)")
+    add_seed(audit)
+    add_format(audit, ("markdown", "json"))
+    audit.add_argument("-o", "--output", default=None, help="file (default: stdout)")
+    audit.set_defaults(run=run_audit)
+
+
+def _is_point_file(target):
+    return target.lower().endswith(POINT_SUFFIXES) and ":" not in target
+
+
+def read_replicates(paths):
+    """Replicates (R, n, d) from point files: each file one replicate or a stack."""
+    import numpy as np
+
+    from ..formats import read_points
+
+    stacks = []
+    for path in paths:
+        if not os.path.isfile(path):
+            raise ValueError(f"no such point file: {path!r}")
+        if path.lower().endswith(".csv"):
+            data = np.loadtxt(path, delimiter=",", ndmin=2)[None]
+        else:
+            data = read_points(path)
+        stacks.append(np.asarray(data, dtype=np.float64))
+    shapes = {s.shape[1:] for s in stacks}
+    if len(shapes) != 1:
+        raise ValueError(f"point files must all hold (n, d) patterns of one shape, got {sorted(shapes)}")
+    return np.concatenate(stacks)
+
+
+def run_audit(args):
+    from .._io import write_text
+    from ..audit import audit_points, audit_sampler
+    from ..audit._report import to_json, to_markdown
+
+    files = [t for t in args.target if _is_point_file(t)]
+    if files and len(files) != len(args.target):
+        raise ValueError("give either one sampler or point files, not both")
+    if not files and len(args.target) > 1:
+        raise ValueError(f"give one sampler, got {len(args.target)}: {' '.join(args.target)}")
+    if args.replicates < 2:
+        raise ValueError(f"--replicates must be >= 2 (independence needs two), got {args.replicates}")
+    if files:
+        report = audit_points(read_replicates(files), name=", ".join(files))
+    else:
+        report = audit_sampler(args.target[0], args.n, args.dim, replicates=args.replicates,
+                               rng=args.seed)
+    write_text(args.output, (to_json if args.format == "json" else to_markdown)(report))
+    return 0

@@ -1,0 +1,164 @@
+"""samplab audit: every built-in sampler audits clean against its own claims, and each
+failure the issue lists, reproduced by a fixture sampler, is caught."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import samplers
+from analysis.audit import audit_points, audit_sampler, net_t, progressive, xor_closed_fraction
+
+
+@pytest.mark.parametrize("name", samplers.names())
+@pytest.mark.parametrize("n", [64, 48])
+def test_every_built_in_sampler_audits_clean_against_its_claims(name, n):
+    info = samplers.info(name)
+    if not info.accepts(n):
+        n = 49 if info.accepts(49) else 64
+    report = audit_sampler(name, n, replicates=32 if name != "poisson" else 8, rng=1)
+    failed = [c for c in report["claims"] if c["holds"] is False]
+    assert not failed, failed
+
+
+def test_three_dimensional_samplers_have_even_projections():
+    for name in ("uniform", "jittered", "nrooks", "sobol", "sobol-owen", "halton", "oa"):
+        n = 49 if name == "oa" else 64
+        report = audit_sampler(name, n, 4, rng=2)
+        assert not [c for c in report["claims"] if c["holds"] is False], name
+        assert len(report["projections"]) == 6
+
+
+# --- fixtures: the bugs of the issue, each as a sampler ---------------------------------
+
+def seed_ignored(n, dim=2, *, rng=None, batch=None):
+    """QuantLib #2731: the seed is ignored, so replicates are identical."""
+    return samplers.jittered(n, dim, rng=12345)
+
+
+def correlated_dimensions(n, dim=3, *, rng=None, batch=None):
+    """three-gpu-pathtracer #530 / pbrt-v4 #441: a padded dimension repeats another."""
+    points = samplers.jittered(n, dim, rng=rng)
+    points[:, 2] = (points[:, 0] * 0.999 + 0.0005) % 1.0
+    return points
+
+
+def blocks_not_nets(n, dim=2, *, rng=None, batch=None):
+    """Cycles 44daeaae: power-of-two prefixes are nets, the aligned blocks after the
+    first half are not (the second half shuffled)."""
+    gen = np.random.default_rng(rng)
+    points = samplers.sobol_owen(n, dim, rng=gen)
+    half = n // 2
+    points[half:] = points[half:][gen.permutation(n - half)]
+    return points
+
+
+def test_a_sampler_that_ignores_its_seed_is_caught():
+    report = audit_sampler(seed_ignored, 64, rng=0)
+    assert report["replicates_independent"] is False and report["randomization"] == "none"
+    assert report["replicate_details"]["identical"] is True
+
+
+def test_correlated_replicates_are_caught():
+    base = samplers.jittered(64, rng=0)
+    drift = np.stack([(base + 0.0004 * r) % 1.0 for r in range(32)])
+    report = audit_points(drift, claims={"replicates_independent": True})
+    assert report["replicates_independent"] is False
+    assert report["claims"][0]["holds"] is False
+
+
+def test_a_padded_dimension_repeating_another_is_flagged():
+    report = audit_sampler(correlated_dimensions, 64, 3, rng=0)
+    flagged = [pair for pair, p in report["projections"].items() if p["flagged"]]
+    assert flagged == ["0,2"]
+
+
+def test_prefixes_without_blocks_are_caught():
+    report = audit_points(np.stack([blocks_not_nets(64, rng=s) for s in range(8)]),
+                          claims={"progressive": True})
+    assert report["progressive"] == {"prefixes": True, "blocks": False}
+    assert report["claims"][0]["holds"] is False
+
+
+def test_an_affine_scramble_labelled_owen_fails_its_claim():
+    """scipy #15398: a linear matrix scramble documented as Owen's."""
+    samplers.register("test-labelled-owen", samplers.sobol, claims={"randomization": "owen"})
+    try:
+        report = audit_sampler("test-labelled-owen", 64, rng=0)
+    finally:
+        samplers.unregister("test-labelled-owen")
+    claim = next(c for c in report["claims"] if c["claim"] == "randomization")
+    assert claim["measured"] == "affine" and claim["holds"] is False
+
+
+def test_a_random_shift_is_a_rotation():
+    base = samplers.sobol(64, rng=0)
+    shifts = np.random.default_rng(0).random((8, 1, 2))
+    assert audit_points((base[None] + shifts) % 1.0)["randomization"] == "rotation"
+
+
+# --- the checks against independent counts ----------------------------------------------
+
+def test_net_t_against_a_direct_count():
+    """Hammersley's 2^m points (i / n, radical inverse) are a (0, m, 2)-net; a random
+    set of 64 is not, and its t is the smallest level at which every elementary box
+    holds 2^t points, counted here box by box."""
+    m = 6
+    i = np.arange(2**m)
+    radical = np.array([int(format(k, f"0{m}b")[::-1], 2) for k in i])
+    assert net_t(i, radical, m) == 0
+    gen = np.random.default_rng(4)
+    x, y = gen.integers(0, 2**m, 2**m), gen.integers(0, 2**m, 2**m)
+    t = net_t(x, y, m)
+
+    def is_net(t):
+        for a in range(m - t + 1):
+            b = m - t - a
+            for cx in range(2**a):
+                for cy in range(2**b):
+                    inside = np.sum((x >> (m - a) == cx) & (y >> (m - b) == cy))
+                    if inside != 2**t:
+                        return False
+        return True
+    assert is_net(t) and (t == 0 or not is_net(t - 1))
+
+
+def test_xor_closure_separates_affine_from_owen():
+    assert xor_closed_fraction(samplers.sobol(64, rng=3)) == 1.0
+    assert xor_closed_fraction(samplers.sobol_owen(64, rng=3)) < 0.05
+
+
+def test_progressive_on_a_single_net_and_on_uniform():
+    assert progressive(samplers.pmj02(64, rng=0)) == {"prefixes": True, "blocks": True}
+    assert progressive(samplers.uniform(64, rng=0))["prefixes"] is False
+
+
+def test_cli_audits_a_sampler_a_module_function_and_point_files(tmp_path):
+    def run(*args):
+        return subprocess.run([sys.executable, "-m", "analysis.cli", "audit", *args],
+                              capture_output=True, text=True)
+    out = run("pmj02", "--n", "32", "--format", "json")
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout)
+    assert report["t_value"] == {"0,1": 0} and all(c["holds"] is not False for c in report["claims"])
+    module = tmp_path / "mine.py"
+    module.write_text("import numpy as np\n"
+                      "def fixed(n, dim=2, *, rng=None, batch=None):\n"
+                      "    return np.random.default_rng(0).random((n, dim))\n")
+    out = run(f"{module}:fixed", "--n", "16", "--format", "json")
+    assert out.returncode == 0, out.stderr
+    assert json.loads(out.stdout)["replicates_independent"] is False
+    files = []
+    for k in range(4):
+        path = tmp_path / f"r{k}.npy"
+        np.save(path, samplers.sobol_owen(16, rng=k))
+        files.append(str(path))
+    out = run(*files)
+    assert out.returncode == 0 and "4 replicates of 16 points" in out.stdout
+    for bad, message in [(("nosuch",), "unknown sampler"), ((str(module) + ":nothing",), "no function"),
+                         (("sobol", "--replicates", "1"), "--replicates must be >= 2"),
+                         (("oa", "--n", "12"), "square of a prime power")]:
+        out = run(*bad)
+        assert out.returncode == 2 and message in out.stderr and len(out.stderr.strip().splitlines()) == 1
