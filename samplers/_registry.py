@@ -28,7 +28,8 @@ class SamplerInfo:
     read through `accepts`; ``claims`` what `samplab audit` checks beyond every
     sampler's defaults (independent replicates, points in [0, 1), even projections,
     and ``unbiased``): 'latin' (True, or 'power-of-two' for nets), 't_value' of
-    dimensions 0 and 1 at powers of two, 'progressive', 'randomization'.
+    dimensions 0 and 1 at powers of two, 'progressive', 'randomization', 'rmse_class'
+    ('white', 'stratified' or 'net': RMSE slopes on an edge and a smooth integrand).
     """
 
     name: str
@@ -92,11 +93,69 @@ def unregister(name):
 
 
 def info(name) -> SamplerInfo:
-    """The `SamplerInfo` of ``name``; ValueError listing the valid names otherwise."""
+    """The `SamplerInfo` of ``name``; ValueError listing the valid names otherwise.
+
+    Besides the registered names, ``name`` may be ``module:function`` or
+    ``path/to/file.py:function`` (any function with the sampler signature), or a name
+    an installed package registers through the entry-point group ``samplab.samplers``;
+    such a sampler is registered under that name on first use, with no claims beyond
+    the defaults, so every consumer of names (render, table, audit, ...) takes it.
+    """
     try:
         return _REGISTRY[name]
     except (KeyError, TypeError):
-        raise ValueError(f"unknown sampler {name!r}; valid names: {', '.join(names())}") from None
+        pass
+    if isinstance(name, str) and (":" in name or name in _entry_points()):
+        function = load_function(name)
+        summary = ((function.__doc__ or "").strip().splitlines() or [""])[0]
+        register(name, function, summary=summary or f"loaded from {name}", reference=name)
+        return _REGISTRY[name]
+    raise ValueError(f"unknown sampler {name!r}; valid names: {', '.join(names())} "
+                     "(or module:function, path/to/file.py:function)") from None
+
+
+ENTRY_POINT_GROUP = "samplab.samplers"
+
+
+def _entry_points() -> dict:
+    """{name: entry point} of the installed packages' samplers."""
+    from importlib.metadata import entry_points
+
+    return {point.name: point for point in entry_points(group=ENTRY_POINT_GROUP)}
+
+
+def load_function(text):
+    """The function that ``module:function``, ``path/to/file.py:function`` or an entry
+    point's name stands for; ValueError saying what is missing."""
+    import importlib
+    import importlib.util
+    import os
+
+    points = _entry_points()
+    if text in points:
+        try:
+            function = points[text].load()
+        except Exception as exc:              # a plugin's own import error, named
+            raise ValueError(f"sampler {text!r}: its entry point "
+                             f"{points[text].value!r} does not load ({exc})") from None
+    else:
+        where, _, attr = text.rpartition(":")
+        if where.endswith(".py"):
+            if not os.path.isfile(where):
+                raise ValueError(f"sampler {text!r}: no such file {where!r}")
+            spec = importlib.util.spec_from_file_location(
+                os.path.splitext(os.path.basename(where))[0], where)
+            module = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(module)
+        else:
+            try:
+                module = importlib.import_module(where)
+            except ImportError as exc:
+                raise ValueError(f"sampler {text!r}: cannot import module {where!r} ({exc})") from None
+        function = getattr(module, attr, None)
+    if not callable(function):
+        raise ValueError(f"sampler {text!r}: no function {text.rpartition(':')[2]!r} there")
+    return function
 
 
 def get(name):
@@ -105,8 +164,9 @@ def get(name):
 
 
 def names() -> list[str]:
-    """Names of the registered samplers, in registration order."""
-    return list(_REGISTRY)
+    """Names of the registered samplers, in registration order, then those of
+    installed packages (entry-point group ``samplab.samplers``) not yet loaded."""
+    return list(_REGISTRY) + [name for name in _entry_points() if name not in _REGISTRY]
 
 
 # every built-in sampler but poisson (serial dart throwing inside scipy, whose draws
@@ -115,9 +175,12 @@ _FORMS = {"uniform": UNIFORM_FORM, "jittered": JITTERED_FORM, "nrooks": NROOKS_F
           "nqueens": NQUEENS_FORM, "multijitter": MULTIJITTER_FORM, "cmj": CMJ_FORM,
           "grid4d": JITTERED_FORM, "sobol": SOBOL_FORM, "sobol-owen": SOBOL_OWEN_FORM,
           "pmj02": PMJ02_FORM, "halton": HALTON_FORM, "oa": OA_FORM, "oa-jittered": OA_JITTERED_FORM}
-_NET = {"latin": "power-of-two", "t_value": 0, "progressive": True}
-_CLAIMS = {"nrooks": {"latin": True}, "nqueens": {"latin": True}, "multijitter": {"latin": True},
-           "cmj": {"latin": True}, "oa": {"latin": True},
+_NET = {"latin": "power-of-two", "t_value": 0, "progressive": True, "rmse_class": "net"}
+_STRATIFIED = {"rmse_class": "stratified"}
+_CLAIMS = {"uniform": {"rmse_class": "white"}, "jittered": _STRATIFIED, "grid4d": _STRATIFIED,
+           "nrooks": {"latin": True}, "nqueens": {"latin": True},
+           "multijitter": {"latin": True, **_STRATIFIED}, "cmj": {"latin": True},
+           "oa": {"latin": True, **_STRATIFIED}, "oa-jittered": _STRATIFIED, "halton": _STRATIFIED,
            "sobol": {**_NET, "randomization": "affine"},
            "sobol-owen": {**_NET, "randomization": "owen"},
            "pmj02": {**_NET, "randomization": "owen"}}

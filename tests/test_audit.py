@@ -18,7 +18,8 @@ def test_every_built_in_sampler_audits_clean_against_its_claims(name, n):
     info = samplers.info(name)
     if not info.accepts(n):
         n = 49 if info.accepts(49) else 64
-    report = audit_sampler(name, n, replicates=32 if name != "poisson" else 8, rng=1)
+    report = audit_sampler(name, n, replicates=32 if name != "poisson" else 8, rng=1,
+                           slopes=name not in ("poisson", "nqueens") and n == 64)
     failed = [c for c in report["claims"] if c["holds"] is False]
     assert not failed, failed
 
@@ -26,7 +27,7 @@ def test_every_built_in_sampler_audits_clean_against_its_claims(name, n):
 def test_three_dimensional_samplers_have_even_projections():
     for name in ("uniform", "jittered", "nrooks", "sobol", "sobol-owen", "halton", "oa"):
         n = 49 if name == "oa" else 64
-        report = audit_sampler(name, n, 4, rng=2)
+        report = audit_sampler(name, n, 4, rng=2, slopes=False)
         assert not [c for c in report["claims"] if c["holds"] is False], name
         assert len(report["projections"]) == 6
 
@@ -41,7 +42,8 @@ def seed_ignored(n, dim=2, *, rng=None, batch=None):
 def correlated_dimensions(n, dim=3, *, rng=None, batch=None):
     """three-gpu-pathtracer #530 / pbrt-v4 #441: a padded dimension repeats another."""
     points = samplers.jittered(n, dim, rng=rng)
-    points[:, 2] = (points[:, 0] * 0.999 + 0.0005) % 1.0
+    if dim > 2:
+        points[:, 2] = (points[:, 0] * 0.999 + 0.0005) % 1.0
     return points
 
 
@@ -162,3 +164,13 @@ def test_cli_audits_a_sampler_a_module_function_and_point_files(tmp_path):
                          (("oa", "--n", "12"), "square of a prime power")]:
         out = run(*bad)
         assert out.returncode == 2 and message in out.stderr and len(out.stderr.strip().splitlines()) == 1
+
+
+def test_white_noise_claiming_stratified_convergence_fails():
+    samplers.register("test-claims-stratified", samplers.uniform, claims={"rmse_class": "stratified"})
+    try:
+        report = audit_sampler("test-claims-stratified", 16, rng=0)
+    finally:
+        samplers.unregister("test-claims-stratified")
+    claim = next(c for c in report["claims"] if c["claim"] == "rmse_class")
+    assert claim["holds"] is False and -0.65 < claim["measured"]["disk"] < -0.35

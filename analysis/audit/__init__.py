@@ -34,12 +34,13 @@ def _as_replicates(points):
     return data
 
 
-def audit_points(points, *, name="points", claims=None):
+def audit_points(points, *, name="points", claims=None, slopes=None):
     """The report card of replicates (R, n, d) (or one pattern (n, d)) as a dict:
     ``{"sampler", "n", "dim", "replicates", "latin", "t_value", "progressive",
     "randomization", "replicates_independent", "uniform_p", "in_unit_cube",
-    "projections", "claims"}``. ``claims`` (a dict of `CLAIM_KEYS`) are checked
-    against the measurements; None checks none."""
+    "projections", "slopes", "claims"}``. ``claims`` (a dict of `CLAIM_KEYS`) are
+    checked against the measurements; None checks none. ``slopes`` are RMSE slopes
+    measured by `audit_sampler` (a point file has none)."""
     data = _as_replicates(points)
     count, n, dim = data.shape
     inside = in_unit_cube(data)
@@ -69,16 +70,18 @@ def audit_points(points, *, name="points", claims=None):
         "replicates_independent": independent, "replicate_details": details,
         "uniform_p": uniform_p(clipped), "in_unit_cube": inside,
         "projections": projections(clipped) if dim >= 2 else {},
+        "slopes": slopes,
     }
     report["claims"] = evaluate_claims(report, claims or {})
     return report
 
 
-def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0):
+def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0, slopes=True):
     """Audit a registered name, ``module:function``, ``path.py:function`` or a callable
     with the sampler signature: ``replicates`` patterns of ``n`` points in ``dim``
     dimensions, each from its own seed spawned from ``rng``; a registered sampler's
-    claims are checked."""
+    claims are checked. ``slopes`` also measures RMSE slopes at 16 .. 1024 points on
+    an edge and a smooth integrand (`_slopes`), which a serial sampler pays for."""
     from samplers import check_int
 
     fn, name, info = resolve_sampler(sampler)
@@ -92,4 +95,16 @@ def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0):
     data = np.stack([np.asarray(fn(n, dim, rng=np.random.default_rng(s)), dtype=np.float64)
                      .reshape(n, dim) for s in seeds])
     claims = info.claims if info is not None else {}
-    return audit_points(data, name=name, claims=claims)
+    measured = None
+    if slopes and (info is None or info.default_dim >= 2 or dim >= 2):
+        from ._slopes import slopes as measure
+
+        def one_at_a_time(n, dim=2, *, rng=None, batch=None):
+            # a pattern per call, each from its own generator: a function that ignores
+            # ``batch`` (or its seed) is measured as it behaves
+            gens = np.random.default_rng(rng).spawn(batch or 1)
+            points = np.stack([np.asarray(fn(n, 2, rng=g), dtype=np.float64).reshape(n, 2)
+                               for g in gens])
+            return points if batch else points[0]
+        measured = measure(one_at_a_time, rng=root.spawn(1)[0])
+    return audit_points(data, name=name, claims=claims, slopes=measured)

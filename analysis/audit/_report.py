@@ -44,6 +44,10 @@ def to_markdown(report):
         worst = max(report["projections"].items(), key=lambda item: item[1]["star"])
         lines.append(f"| 2D projections: worst star discrepancy | {worst[0]}: {worst[1]['star']:.4f}"
                      f"{'; flagged: ' + ', '.join(flagged) if flagged else ''} |")
+    if report.get("slopes"):
+        lines.append("| RMSE slopes, 16 .. 1024 points (95 % CI) | " + "; ".join(
+            f"{k} {v['slope']:.2f} [{v['slope_ci'][0]:.2f}, {v['slope_ci'][1]:.2f}]"
+            for k, v in report["slopes"].items()) + " |")
     lines.append("")
     return "\n".join(lines)
 
