@@ -174,3 +174,27 @@ def test_white_noise_claiming_stratified_convergence_fails():
         samplers.unregister("test-claims-stratified")
     claim = next(c for c in report["claims"] if c["claim"] == "rmse_class")
     assert claim["holds"] is False and -0.65 < claim["measured"]["disk"] < -0.35
+
+
+def test_the_figure_shows_the_worst_projection(tmp_path):
+    """--figure draws the projection with the largest star discrepancy: the padded
+    dimension that repeats dimension 0 (its points on a line)."""
+    import matplotlib.image
+
+    module = tmp_path / "padded.py"
+    module.write_text("import numpy as np, samplers\n"
+                      "def padded(n, dim=3, *, rng=None, batch=None):\n"
+                      "    p = samplers.jittered(n, dim, rng=rng)\n"
+                      "    if dim > 2:\n"
+                      "        p[:, 2] = p[:, 0]\n"
+                      "    return p\n")
+    figure = tmp_path / "audit.png"
+    out = subprocess.run([sys.executable, "-m", "analysis.cli", "audit", f"{module}:padded", "--n", "64",
+                          "--dim", "3", "--no-slopes", "--format", "json", "--figure", str(figure)],
+                         capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout)
+    worst = max(report["projections"], key=lambda pair: report["projections"][pair]["star"])
+    assert worst == "0,2" and report["projections"]["0,2"]["flagged"]
+    assert report["slopes"] is None
+    assert matplotlib.image.imread(figure).shape[2] in (3, 4)

@@ -76,12 +76,13 @@ def audit_points(points, *, name="points", claims=None, slopes=None):
     return report
 
 
-def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0, slopes=True):
+def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0, slopes=True, return_points=False):
     """Audit a registered name, ``module:function``, ``path.py:function`` or a callable
     with the sampler signature: ``replicates`` patterns of ``n`` points in ``dim``
     dimensions, each from its own seed spawned from ``rng``; a registered sampler's
     claims are checked. ``slopes`` also measures RMSE slopes at 16 .. 1024 points on
-    an edge and a smooth integrand (`_slopes`), which a serial sampler pays for."""
+    an edge and a smooth integrand (`_slopes`), which a serial sampler pays for;
+    ``return_points`` returns (report, replicates)."""
     from samplers import check_int
 
     fn, name, info = resolve_sampler(sampler)
@@ -107,4 +108,5 @@ def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0, slopes=True):
                                for g in gens])
             return points if batch else points[0]
         measured = measure(one_at_a_time, rng=root.spawn(1)[0])
-    return audit_points(data, name=name, claims=claims, slopes=measured)
+    report = audit_points(data, name=name, claims=claims, slopes=measured)
+    return (report, data) if return_points else report

@@ -74,9 +74,10 @@ def add_case_options(parser):
 
 
 def check_outputs(args):
-    """Every output file an argument names (``-o``, ``--data``, ``--bound``) must be a
+    """Every output file an argument names (``-o``, ``--data``, ``--bound``, ``--figure``) must be a
     file in an existing folder: checked before any work. ``figures -o`` is a folder."""
-    for option, name in (("-o", "output"), ("--data", "data"), ("--bound", "bound")):
+    for option, name in (("-o", "output"), ("--data", "data"), ("--bound", "bound"),
+                         ("--figure", "figure")):
         path = getattr(args, name, None)
         if path is None or (args.command == "figures" and name == "output"):
             continue

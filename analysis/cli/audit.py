@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 
-from ._options import add_format, add_seed
+from ._options import add_format, add_seed, check_suffix
 
 POINT_SUFFIXES = (".npy", ".csv", ".txt", ".pts", ".utk", ".dat")
 
@@ -23,6 +23,10 @@ def add_commands(commands):
                        help="independent replicates, each from its own seed (default: 32)")
     add_seed(audit)
     add_format(audit, ("markdown", "json"))
+    audit.add_argument("--no-slopes", action="store_true",
+                       help="skip the RMSE slopes (16 .. 1024 points, 128 estimates each)")
+    audit.add_argument("--figure", default=None, help="also draw one replicate, the worst "
+                       "projection and its mean periodogram (.png)")
     audit.add_argument("-o", "--output", default=None, help="file (default: stdout)")
     audit.set_defaults(run=run_audit)
 
@@ -64,10 +68,17 @@ def run_audit(args):
         raise ValueError(f"give one sampler, got {len(args.target)}: {' '.join(args.target)}")
     if args.replicates < 2:
         raise ValueError(f"--replicates must be >= 2 (independence needs two), got {args.replicates}")
+    check_suffix(args.figure, (".png",), "--figure")
     if files:
-        report = audit_points(read_replicates(files), name=", ".join(files))
+        replicates = read_replicates(files)
+        report = audit_points(replicates, name=", ".join(files))
     else:
-        report = audit_sampler(args.target[0], args.n, args.dim, replicates=args.replicates,
-                               rng=args.seed)
+        report, replicates = audit_sampler(args.target[0], args.n, args.dim,
+                                           replicates=args.replicates, rng=args.seed,
+                                           slopes=not args.no_slopes, return_points=True)
+    if args.figure is not None:
+        from ..figures.plots import audit_figure
+
+        audit_figure(replicates, report, args.figure)
     write_text(args.output, (to_json if args.format == "json" else to_markdown)(report))
     return 0

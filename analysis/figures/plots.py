@@ -112,3 +112,41 @@ def variance_figure(mean, variance, blurred, title, path):
         fig.colorbar(im, ax=ax, shrink=0.8)
     fig.suptitle(title)
     save(fig, path)
+
+
+def audit_figure(replicates, report, path):
+    """`samplab audit --figure`: one replicate in dimensions 0, 1; the projection with
+    the largest star discrepancy; and that projection's mean periodogram."""
+    from matplotlib.colors import LogNorm
+
+    from ..spectrum import periodogram
+
+    plt = pyplot()
+    n, dim = replicates.shape[1:]
+    pairs = report["projections"]
+    worst = max(pairs, key=lambda pair: pairs[pair]["star"]) if pairs else "0,1"
+    i, j = (int(v) for v in worst.split(",")) if dim >= 2 else (0, 0)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5), layout="constrained")
+    size = max(1.0, 400 / n)
+    for ax, (a, b), label in ((axes[0], (0, min(1, dim - 1)), "one replicate"),
+                              (axes[1], (i, j), f"worst projection {i},{j}")):
+        ax.scatter(replicates[0][:, a], replicates[0][:, b], s=size, c="k")
+        star = pairs.get(f"{a},{b}", {}).get("star")
+        ax.set(xlim=(0, 1), ylim=(0, 1), aspect="equal", xlabel=f"dimension {a}",
+               ylabel=f"dimension {b}",
+               title=label + ("" if star is None else f"\n(mean star discrepancy of {a},{b}: {star:.4f})"))
+    k_max = max(8, int(np.sqrt(n)))
+    mean_p = np.mean([periodogram(r, k_max, dims=(i, j)) for r in replicates], axis=0)
+    masked = np.ma.masked_array(mean_p.T, mask=np.zeros_like(mean_p.T, bool))
+    masked.mask[k_max, k_max] = True                       # DC term P(0) = N
+    floor = mean_p[mean_p > 0].min() if np.any(mean_p > 0) else 1e-3
+    img = axes[2].imshow(np.ma.maximum(masked, floor), origin="lower", norm=LogNorm(),
+                         extent=(-k_max - 0.5, k_max + 0.5, -k_max - 0.5, k_max + 0.5))
+    axes[2].set(title=f"mean periodogram of {i},{j} over {len(replicates)} replicates",
+                xlabel=f"$k$ along dimension {i}", ylabel=f"$k$ along dimension {j}")
+    axes[2].grid(False)
+    fig.colorbar(img, ax=axes[2], shrink=0.8)
+    failed = [c["claim"] for c in report["claims"] if c["holds"] is False]
+    fig.suptitle(f"audit of {report['sampler']}, n = {n}, {dim}D: "
+                 + ("every claim holds" if not failed else "fails: " + ", ".join(failed)))
+    save(fig, path)
