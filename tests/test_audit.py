@@ -198,3 +198,15 @@ def test_the_figure_shows_the_worst_projection(tmp_path):
     assert worst == "0,2" and report["projections"]["0,2"]["flagged"]
     assert report["slopes"] is None
     assert matplotlib.image.imread(figure).shape[2] in (3, 4)
+
+
+def test_padded_nets_are_read_pair_by_pair():
+    """Two 2D nets padded together (4D) are a net in neither 4D nor the cross pairs:
+    the scramble is still told apart in each net pair (Mitsuba's ldsampler is such a
+    sampler: XOR-shifted (0, 2)-sequences, one per pair of dimensions)."""
+    for name, expected in (("sobol-owen", "owen"), ("sobol", "affine")):
+        padded = samplers.stratified_groups(64, (2, 2), sampler=name, rng=5, batch=16)
+        report = audit_points(padded)
+        assert report["t_value"]["0,1"] == 0 and report["t_value"]["2,3"] == 0
+        assert report["t_value"]["0,2"] > 0
+        assert report["randomization"] == expected, name

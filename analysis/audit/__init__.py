@@ -65,8 +65,8 @@ def audit_points(points, *, name="points", claims=None, slopes=None):
     report = {
         "sampler": name, "n": n, "dim": dim, "replicates": count,
         "latin": latin_all, "t_value": t_value, "progressive": prog,
-        "randomization": randomization(clipped, is_net=bool(power and t_value is not None
-                                                            and min(t_value.values()) == 0)),
+        "randomization": randomization(clipped, net_pairs=[
+            tuple(int(v) for v in pair.split(",")) for pair, t in (t_value or {}).items() if t == 0]),
         "replicates_independent": independent, "replicate_details": details,
         "uniform_p": uniform_p(clipped), "in_unit_cube": inside,
         "projections": projections(clipped) if dim >= 2 else {},

@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import numpy as np
 
-BITS = 32
+# digits compared: 16 survive a float32 rounding of the points (which may carry into the
+# 24th digit and, rarely, above it) and still leave 10 digits below a 64-point net's 6
+BITS = 16
 
 
 def _words(points):
-    """Each coordinate's first 32 binary digits as an unsigned integer."""
+    """Each coordinate's first 16 binary digits as an unsigned integer."""
     return np.clip(np.floor(points * 2.0**BITS), 0, 2.0**BITS - 1).astype(np.uint64)
 
 
@@ -37,20 +39,23 @@ def constant_shift(a, b, tol=1e-9):
     return bool(np.all(spread <= tol))
 
 
-def randomization(replicates, is_net):
+def randomization(replicates, net_pairs):
     """'none', 'rotation', 'affine', 'owen' or 'unknown' for replicates (R, n, d) of
-    one sampler, ``is_net`` telling whether each is a base-2 net of 2^m points (one
-    replicate can only show 'affine' or 'owen')."""
+    one sampler. ``net_pairs`` lists the pairs of dimensions (i, j) in which every
+    replicate is a base-2 (0, m, 2)-net; the scramble is read in each of them (a padded
+    sampler's pairs are nets alone, not together): 'affine' when every one is closed
+    under XOR, 'owen' when none is. One replicate can only show 'affine' or 'owen'."""
     first, others = replicates[0], replicates[1:]
     if len(others) and all(np.array_equal(first, other) for other in others):
         return "none"
     if len(others) and all(constant_shift(first, other) for other in others):
         return "rotation"
-    if not is_net or replicates.shape[1] < 4:
+    if not net_pairs or replicates.shape[1] < 4:
         return "unknown"
-    closed = np.mean([xor_closed_fraction(r, rng=k) for k, r in enumerate(replicates)])
-    if closed == 1.0:
+    closed = [np.mean([xor_closed_fraction(r[:, list(pair)], rng=k) for k, r in enumerate(replicates)])
+              for pair in net_pairs]
+    if all(c == 1.0 for c in closed):
         return "affine"
-    if closed < 0.05:
+    if all(c < 0.05 for c in closed):
         return "owen"
     return "unknown"
