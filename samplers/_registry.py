@@ -29,7 +29,9 @@ class SamplerInfo:
     sampler's defaults (independent replicates, points in [0, 1), even projections,
     and ``unbiased``): 'latin' (True, or 'power-of-two' for nets), 't_value' of
     dimensions 0 and 1 at powers of two, 'progressive', 'randomization', 'rmse_class'
-    ('white', 'stratified' or 'net': RMSE slopes on an edge and a smooth integrand).
+    ('white', 'stratified' or 'net': RMSE slopes on an edge and a smooth integrand),
+    'grid' ('balanced': one point per cell of `balanced_factors`; 'pairs': of an s x s
+    grid in every pair of dimensions).
     """
 
     name: str
@@ -177,10 +179,12 @@ _FORMS = {"uniform": UNIFORM_FORM, "jittered": JITTERED_FORM, "nrooks": NROOKS_F
           "pmj02": PMJ02_FORM, "halton": HALTON_FORM, "oa": OA_FORM, "oa-jittered": OA_JITTERED_FORM}
 _NET = {"latin": "power-of-two", "t_value": 0, "progressive": True, "rmse_class": "net"}
 _STRATIFIED = {"rmse_class": "stratified"}
-_CLAIMS = {"uniform": {"rmse_class": "white"}, "jittered": _STRATIFIED, "grid4d": _STRATIFIED,
+_JITTERED = {**_STRATIFIED, "grid": "balanced"}
+_CLAIMS = {"uniform": {"rmse_class": "white"}, "jittered": _JITTERED, "grid4d": _JITTERED,
            "nrooks": {"latin": True}, "nqueens": {"latin": True},
            "multijitter": {"latin": True, **_STRATIFIED}, "cmj": {"latin": True},
-           "oa": {"latin": True, **_STRATIFIED}, "oa-jittered": _STRATIFIED, "halton": _STRATIFIED,
+           "oa": {"latin": True, "grid": "pairs", **_STRATIFIED},
+           "oa-jittered": {"grid": "pairs", **_STRATIFIED}, "halton": _STRATIFIED,
            "sobol": {**_NET, "randomization": "affine"},
            "sobol-owen": {**_NET, "randomization": "owen"},
            "pmj02": {**_NET, "randomization": "owen"}}

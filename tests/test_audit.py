@@ -210,3 +210,20 @@ def test_padded_nets_are_read_pair_by_pair():
         assert report["t_value"]["0,1"] == 0 and report["t_value"]["2,3"] == 0
         assert report["t_value"]["0,2"] > 0
         assert report["randomization"] == expected, name
+
+
+def test_a_declared_grid_is_counted_cell_by_cell():
+    from analysis.audit import declared_grid
+
+    points = samplers.jittered(12, 2, rng=3)                 # 4 x 3 cells
+    assert declared_grid(points, "balanced") == {"cells": [4, 3], "one_per_cell": True, "max_count": 1}
+    crowded = points.copy()
+    crowded[0] = crowded[1]
+    card = declared_grid(crowded, "balanced")
+    assert card["one_per_cell"] is False and card["max_count"] == 2
+    samplers.register("test-uniform-as-grid", samplers.uniform, claims={"grid": "balanced"})
+    try:
+        report = audit_sampler("test-uniform-as-grid", 16, rng=0, slopes=False)
+    finally:
+        samplers.unregister("test-uniform-as-grid")
+    assert next(c for c in report["claims"] if c["claim"] == "grid")["holds"] is False

@@ -15,9 +15,9 @@ from ._projections import projections
 from ._randomization import randomization, xor_closed_fraction
 from ._replicates import in_unit_cube, replicate_independence, uniform_p
 from ._resolve import resolve_sampler
-from ._structure import latin, net_t, progressive, t_values
+from ._structure import declared_grid, latin, net_t, progressive, t_values
 
-__all__ = ["CLAIM_KEYS", "audit_points", "audit_sampler", "evaluate_claims", "in_unit_cube",
+__all__ = ["CLAIM_KEYS", "audit_points", "declared_grid", "audit_sampler", "evaluate_claims", "in_unit_cube",
            "latin", "net_t", "progressive", "projections", "randomization",
            "replicate_independence", "resolve_sampler", "t_values", "uniform_p",
            "xor_closed_fraction"]
@@ -71,7 +71,14 @@ def audit_points(points, *, name="points", claims=None, slopes=None):
         "uniform_p": uniform_p(clipped), "in_unit_cube": inside,
         "projections": projections(clipped) if dim >= 2 else {},
         "slopes": slopes,
+        "grid": None,
     }
+    declared = (claims or {}).get("grid")
+    if declared is not None:
+        cards = [declared_grid(r, declared) for r in clipped]
+        report["grid"] = {"declared": declared, "cells": cards[0]["cells"],
+                          "one_per_cell": all(c["one_per_cell"] for c in cards),
+                          "max_count": max(c["max_count"] for c in cards)}
     report["claims"] = evaluate_claims(report, claims or {})
     return report
 

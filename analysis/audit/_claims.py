@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 CLAIM_KEYS = ("latin", "t_value", "progressive", "randomization", "replicates_independent",
-              "unbiased", "in_unit_cube", "projections_even", "rmse_class")
+              "unbiased", "in_unit_cube", "projections_even", "rmse_class", "grid")
 # a pooled KS p-value below this fails an 'unbiased' claim (false alarm 1e-3 a dimension)
 UNIFORM_ALPHA = 1e-3
 
@@ -54,6 +54,9 @@ def evaluate_claims(report, claims):
             flagged = sorted(pair for pair, p in report["projections"].items() if p["flagged"])
             applies = report["dim"] > 2
             add(claim, expected, flagged, (not flagged) == expected if applies else None)
+        elif claim == "grid":
+            measured = report.get("grid")
+            add(claim, expected, measured, None if measured is None else measured["one_per_cell"])
         elif claim == "rmse_class":
             from ._slopes import class_holds
 

@@ -64,3 +64,34 @@ def progressive(points, t=0, dims=(0, 1)):
             blocks &= good
         m += 1
     return {"prefixes": bool(prefixes), "blocks": bool(blocks)}
+
+
+def grid_occupancy(points, cells):
+    """Whether the grid of ``cells`` (one count per dimension, product n) holds exactly
+    one point in each cell, and the largest count in a cell."""
+    cells = np.asarray(cells, dtype=np.int64)
+    index = np.clip(np.floor(points * cells).astype(np.int64), 0, cells - 1)
+    flat = np.ravel_multi_index(index.T, tuple(cells))
+    counts = np.bincount(flat, minlength=int(np.prod(cells)))
+    return bool(np.all(counts == 1)), int(counts.max())
+
+
+def declared_grid(points, declared):
+    """{"cells", "one_per_cell", "max_count"} for the grid a sampler declares:
+    'balanced' (the most even grid of n cells, `samplers.balanced_factors`, as jittered
+    uses) or 'pairs' (an s x s grid in every pair of dimensions, s^2 = n, as an
+    orthogonal array of strength 2 gives)."""
+    import samplers
+
+    n, dim = points.shape
+    if declared == "balanced":
+        cells = samplers.balanced_factors(n, dim)
+        one, most = grid_occupancy(points, cells)
+        return {"cells": list(cells), "one_per_cell": one, "max_count": most}
+    if declared == "pairs":
+        s = int(round(np.sqrt(n)))
+        results = [grid_occupancy(points[:, [i, j]], (s, s))
+                   for i, j in itertools.combinations(range(dim), 2)] or [(True, 1)]
+        return {"cells": [s, s], "one_per_cell": all(r[0] for r in results),
+                "max_count": max(r[1] for r in results)}
+    raise ValueError(f"grid must be 'balanced' or 'pairs', got {declared!r}")
