@@ -84,14 +84,19 @@ def test_prefixes_without_blocks_are_caught():
     assert report["claims"][0]["holds"] is False
 
 
+def claim_of(function, claims, n, slopes=True):
+    """The audit of ``function`` registered with ``claims``: the first claim's verdict."""
+    samplers.register("test-claimed", function, claims=claims)
+    try:
+        report = audit_sampler("test-claimed", n, rng=0, slopes=slopes)
+    finally:
+        samplers.unregister("test-claimed")
+    return next(c for c in report["claims"] if c["claim"] == next(iter(claims)))
+
+
 def test_an_affine_scramble_labelled_owen_fails_its_claim():
     """scipy #15398: a linear matrix scramble documented as Owen's."""
-    samplers.register("test-labelled-owen", samplers.sobol, claims={"randomization": "owen"})
-    try:
-        report = audit_sampler("test-labelled-owen", 64, rng=0)
-    finally:
-        samplers.unregister("test-labelled-owen")
-    claim = next(c for c in report["claims"] if c["claim"] == "randomization")
+    claim = claim_of(samplers.sobol, {"randomization": "owen"}, 64)
     assert claim["measured"] == "affine" and claim["holds"] is False
 
 
@@ -167,12 +172,7 @@ def test_cli_audits_a_sampler_a_module_function_and_point_files(tmp_path):
 
 
 def test_white_noise_claiming_stratified_convergence_fails():
-    samplers.register("test-claims-stratified", samplers.uniform, claims={"rmse_class": "stratified"})
-    try:
-        report = audit_sampler("test-claims-stratified", 16, rng=0)
-    finally:
-        samplers.unregister("test-claims-stratified")
-    claim = next(c for c in report["claims"] if c["claim"] == "rmse_class")
+    claim = claim_of(samplers.uniform, {"rmse_class": "stratified"}, 16)
     assert claim["holds"] is False and -0.65 < claim["measured"]["disk"] < -0.35
 
 
@@ -221,9 +221,4 @@ def test_a_declared_grid_is_counted_cell_by_cell():
     crowded[0] = crowded[1]
     card = declared_grid(crowded, "balanced")
     assert card["one_per_cell"] is False and card["max_count"] == 2
-    samplers.register("test-uniform-as-grid", samplers.uniform, claims={"grid": "balanced"})
-    try:
-        report = audit_sampler("test-uniform-as-grid", 16, rng=0, slopes=False)
-    finally:
-        samplers.unregister("test-uniform-as-grid")
-    assert next(c for c in report["claims"] if c["claim"] == "grid")["holds"] is False
+    assert claim_of(samplers.uniform, {"grid": "balanced"}, 16, slopes=False)["holds"] is False
