@@ -1,0 +1,97 @@
+"""Variance of an integral estimate predicted from the sampler's power spectrum.
+
+For a point set made homogeneous by a random toroidal shift u, the estimate
+``I = (1/n) sum_j f(x_j + u mod 1)`` of the integral of f over the unit torus has
+
+    Var I = (1/n) sum_{k != 0} P(k) |f^(k)|^2,
+
+with ``P(k) = E|sum_j exp(-2 pi i k . x_j)|^2 / n`` the expected periodogram (white
+noise: 1) and f^ the Fourier coefficients of f (Durand 2011; Pilleboue, Singh,
+Coeurjolly, Kazhdan, Ostromoukhov 2015). `explain` sums it over |k|_inf <= K from the
+mean periodogram of independent patterns, bounds what lies beyond K, and sets beside
+it the variance measured with random shifts (where the identity is exact) and without
+(the sampler as it is, boundary included).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .fourier import FOURIER_INTEGRANDS, coefficients, energy
+
+
+def _variance_with_se(values):
+    """Sample variance and its standard error (from the fourth central moment)."""
+    values = np.asarray(values, dtype=np.float64)
+    count = len(values)
+    centred = values - values.mean()
+    variance = float(centred @ centred / (count - 1))
+    fourth = float(np.mean(centred**4))
+    se2 = max(fourth - variance**2 * (count - 3) / (count - 1), 0.0) / count
+    return variance, float(np.sqrt(se2))
+
+
+def predicted_variance(patterns, integrand, k_max):
+    """(prediction, its standard error over patterns, tail bound, bands) for patterns
+    (T, n, 2). The tail beyond K is bounded by (largest mean power on the outermost
+    ring) x (the energy of f beyond K, from Parseval) / n, valid if the mean power
+    stays below that level beyond K; ``bands`` are the contributions of the annuli
+    r <= |k| < r + 1, largest first."""
+    from .spectrum import periodogram
+
+    count, n, _ = patterns.shape
+    weight = np.abs(coefficients(integrand, k_max)) ** 2
+    weight[k_max, k_max] = 0.0                                     # k = 0 is the integral
+    per_pattern = np.array([float(np.sum(periodogram(p, k_max) * weight)) / n for p in patterns])
+    prediction = float(per_pattern.mean())
+    se = float(per_pattern.std(ddof=1) / np.sqrt(count)) if count > 1 else float("nan")
+    mean_p = np.mean([periodogram(p, k_max) for p in patterns[: min(count, 64)]], axis=0)
+    ks = np.arange(-k_max, k_max + 1)
+    outer = np.maximum(np.abs(ks)[:, None], np.abs(ks)[None, :]) == k_max
+    beyond = max(energy(integrand) - float(np.sum(np.abs(coefficients(integrand, k_max)) ** 2)), 0.0)
+    tail = float(mean_p[outer].max()) * beyond / n
+    radius = np.floor(np.hypot(ks[:, None], ks[None, :])).astype(int)
+    contribution = np.bincount(radius.ravel(), weights=(mean_p * weight).ravel() / n)
+    order = np.argsort(contribution)[::-1][:3]
+    bands = [{"radius": [int(r), int(r) + 1], "variance": float(contribution[r])} for r in order]
+    return prediction, se, tail, bands
+
+
+def explain(integrand, sampler_names, n, *, trials=256, k_max=None, rng=None):
+    """Predicted and measured variances of each sampler's estimate of ``integrand``.
+
+    Returns ``{"integrand", "n", "k_max", "samplers": {name: {"predicted_variance",
+    "predicted_variance_se", "tail_bound", "measured_variance", "measured_variance_se",
+    "measured_variance_unshifted", "measured_variance_unshifted_se", "bands"}}}``;
+    every sampler draws from its own spawned seeds (patterns for the spectrum, shifted
+    and unshifted estimates).
+    """
+    import samplers
+
+    from .integrands import get_integrand
+
+    if integrand not in FOURIER_INTEGRANDS:
+        raise ValueError(f"integrand must be one of {FOURIER_INTEGRANDS}, got {integrand!r}")
+    n = samplers.check_int(n, "n")
+    trials = samplers.check_int(trials, "trials", minimum=4)
+    k_max = max(32, int(8 * np.sqrt(n))) if k_max is None else samplers.check_int(k_max, "k_max")
+    function = get_integrand(integrand).function
+    root = rng if isinstance(rng, np.random.SeedSequence) else np.random.SeedSequence(rng)
+    out = {"integrand": integrand, "n": n, "k_max": k_max, "trials": trials, "samplers": {}}
+    for name, seeds in zip(sampler_names, root.spawn(len(sampler_names))):
+        fn = samplers.get(name)
+        spectrum_seed, shifted_seed, plain_seed = seeds.spawn(3)
+        patterns = np.asarray(fn(n, 2, rng=np.random.default_rng(spectrum_seed), batch=trials))
+        prediction, se, tail, bands = predicted_variance(patterns, integrand, k_max)
+        gen = np.random.default_rng(shifted_seed)
+        shifted = np.asarray(fn(n, 2, rng=gen, batch=trials))
+        shifted = (shifted + gen.random((trials, 1, 2))) % 1.0
+        plain = np.asarray(fn(n, 2, rng=np.random.default_rng(plain_seed), batch=trials))
+        measured, measured_se = _variance_with_se(function(shifted).mean(axis=1))
+        unshifted, unshifted_se = _variance_with_se(function(plain).mean(axis=1))
+        out["samplers"][name] = {
+            "predicted_variance": prediction, "predicted_variance_se": se, "tail_bound": tail,
+            "measured_variance": measured, "measured_variance_se": measured_se,
+            "measured_variance_unshifted": unshifted, "measured_variance_unshifted_se": unshifted_se,
+            "bands": bands}
+    return out
