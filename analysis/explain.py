@@ -32,7 +32,8 @@ def _variance_with_se(values):
 
 
 def predicted_variance(patterns, integrand, k_max):
-    """(prediction, its standard error over patterns, tail bound, bands) for patterns
+    """(prediction, its standard error over patterns, tail bound, bands, radial mean
+    power, radial contribution to the variance) for patterns
     (T, n, 2). The tail beyond K is bounded by (largest mean power on the outermost
     ring) x (the energy of f beyond K, from Parseval) / n, valid if the mean power
     stays below that level beyond K; ``bands`` are the contributions of the annuli
@@ -54,15 +55,19 @@ def predicted_variance(patterns, integrand, k_max):
     contribution = np.bincount(radius.ravel(), weights=(mean_p * weight).ravel() / n)
     order = np.argsort(contribution)[::-1][:3]
     bands = [{"radius": [int(r), int(r) + 1], "variance": float(contribution[r])} for r in order]
-    return prediction, se, tail, bands
+    rings = np.bincount(radius.ravel())
+    power = np.bincount(radius.ravel(), weights=mean_p.ravel()) / np.maximum(rings, 1)
+    return prediction, se, tail, bands, power[: k_max + 1], contribution[: k_max + 1]
 
 
 def explain(integrand, sampler_names, n, *, trials=256, k_max=None, rng=None):
     """Predicted and measured variances of each sampler's estimate of ``integrand``.
 
-    Returns ``{"integrand", "n", "k_max", "samplers": {name: {"predicted_variance",
-    "predicted_variance_se", "tail_bound", "measured_variance", "measured_variance_se",
-    "measured_variance_unshifted", "measured_variance_unshifted_se", "bands"}}}``;
+    Returns ``{"integrand", "n", "k_max", "integrand_radial_energy", "samplers": {name:
+    {"predicted_variance", "predicted_variance_se", "tail_bound", "measured_variance",
+    "measured_variance_se", "measured_variance_unshifted",
+    "measured_variance_unshifted_se", "bands", "radial_power", "radial_contribution"}}}``
+    (radial lists indexed by the ring r <= |k| < r + 1);
     every sampler draws from its own spawned seeds (patterns for the spectrum, shifted
     and unshifted estimates).
     """
@@ -77,12 +82,18 @@ def explain(integrand, sampler_names, n, *, trials=256, k_max=None, rng=None):
     k_max = max(32, int(8 * np.sqrt(n))) if k_max is None else samplers.check_int(k_max, "k_max")
     function = get_integrand(integrand).function
     root = rng if isinstance(rng, np.random.SeedSequence) else np.random.SeedSequence(rng)
-    out = {"integrand": integrand, "n": n, "k_max": k_max, "trials": trials, "samplers": {}}
+    ks = np.arange(-k_max, k_max + 1)
+    ring = np.floor(np.hypot(ks[:, None], ks[None, :])).astype(int).ravel()
+    weight = np.abs(coefficients(integrand, k_max)) ** 2
+    weight[k_max, k_max] = 0.0
+    out = {"integrand": integrand, "n": n, "k_max": k_max, "trials": trials,
+           "integrand_radial_energy": np.bincount(ring, weights=weight.ravel())[: k_max + 1].tolist(),
+           "samplers": {}}
     for name, seeds in zip(sampler_names, root.spawn(len(sampler_names))):
         fn = samplers.get(name)
         spectrum_seed, shifted_seed, plain_seed = seeds.spawn(3)
         patterns = np.asarray(fn(n, 2, rng=np.random.default_rng(spectrum_seed), batch=trials))
-        prediction, se, tail, bands = predicted_variance(patterns, integrand, k_max)
+        prediction, se, tail, bands, power, contribution = predicted_variance(patterns, integrand, k_max)
         gen = np.random.default_rng(shifted_seed)
         shifted = np.asarray(fn(n, 2, rng=gen, batch=trials))
         shifted = (shifted + gen.random((trials, 1, 2))) % 1.0
@@ -93,5 +104,6 @@ def explain(integrand, sampler_names, n, *, trials=256, k_max=None, rng=None):
             "predicted_variance": prediction, "predicted_variance_se": se, "tail_bound": tail,
             "measured_variance": measured, "measured_variance_se": measured_se,
             "measured_variance_unshifted": unshifted, "measured_variance_unshifted_se": unshifted_se,
-            "bands": bands}
+            "bands": bands, "radial_power": power.tolist(),
+            "radial_contribution": contribution.tolist()}
     return out

@@ -69,3 +69,27 @@ def test_bad_input():
         explain("edge", ["uniform"], 16)
     with pytest.raises(ValueError, match="unknown sampler"):
         explain("disk", ["nosuch"], 16)
+
+
+def test_cli_json_figure_and_errors(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    figure = tmp_path / "explain.png"
+    out = subprocess.run([sys.executable, "-m", "analysis.cli", "explain", "--integrand", "gaussian",
+                          "--samplers", "uniform,jittered", "--n", "16", "--trials", "64",
+                          "--format", "json", "-o", str(figure)], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    result = json.loads(out.stdout)
+    assert set(result["samplers"]) == {"uniform", "jittered"}
+    assert {"predicted_variance", "measured_variance", "measured_variance_se",
+            "measured_variance_unshifted", "bands"} <= set(result["samplers"]["uniform"])
+    assert figure.stat().st_size > 10_000
+    for args, words in [(["--integrand", "edge"], "integrand must be one of"),
+                        (["--samplers", "nosuch"], "unknown sampler"),
+                        (["-o", str(tmp_path / "x.jpg")], "-o must end in .png")]:
+        bad = subprocess.run([sys.executable, "-m", "analysis.cli", "explain", *args],
+                             capture_output=True, text=True)
+        assert bad.returncode == 2 and words in bad.stderr and len(bad.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "x.jpg").exists()

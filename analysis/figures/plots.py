@@ -150,3 +150,30 @@ def audit_figure(replicates, report, path):
     fig.suptitle(f"audit of {report['sampler']}, n = {n}, {dim}D: "
                  + ("every claim holds" if not failed else "fails: " + ", ".join(failed)))
     save(fig, path)
+
+
+def explain_figure(result, path, seed=0):
+    """`samplab explain -o`: the integrand's power |f^|^2, each sampler's mean
+    periodogram and their product per ring |k| (the variance each band carries), with
+    the predicted and measured variances."""
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 3, figsize=(16, 5), layout="constrained")
+    r = np.arange(len(result["integrand_radial_energy"]))
+    energy = np.asarray(result["integrand_radial_energy"])
+    axes[0].semilogy(r[1:], energy[1:], "k-")
+    axes[0].set(title=f"{result['integrand']}: power of f per ring", xlabel="|k|",
+                ylabel="sum of |f^(k)|^2 over the ring")
+    for name, v in result["samplers"].items():
+        axes[1].plot(r[1:], np.asarray(v["radial_power"])[1:], label=name)
+        axes[2].semilogy(r[1:], np.maximum(np.asarray(v["radial_contribution"])[1:], 1e-300),
+                         label=f"{name}: predicted {v['predicted_variance']:.2e}, "
+                               f"measured {v['measured_variance']:.2e}")
+    axes[1].axhline(1.0, color="grey", ls="--", lw=1)
+    axes[1].set(title=f"mean periodogram per ring ({result['trials']} patterns of {result['n']})",
+                xlabel="|k|", ylabel="mean power (white noise 1)")
+    axes[1].legend()
+    axes[2].set(title="their product / n: the variance each ring carries", xlabel="|k|",
+                ylabel="variance")
+    axes[2].legend(fontsize=9)
+    fig.suptitle(f"variance from spectra, {result['integrand']}, n = {result['n']}, seed {seed}")
+    save(fig, path)

@@ -1,0 +1,61 @@
+"""``samplab explain``: a sampler's variance predicted from its spectrum, and measured."""
+
+from __future__ import annotations
+
+from ._options import add_format, add_seed, add_trials, check_suffix, names
+
+
+def add_commands(commands):
+    explain = commands.add_parser(
+        "explain", help="variance of each sampler's estimate predicted from its power "
+        "spectrum, (1/n) sum P(k) |f^(k)|^2, against the measured one")
+    explain.add_argument("--integrand", default="disk",
+                         help="disk, triangle, step, gaussian or bilinear (default: disk)")
+    explain.add_argument("--samplers", default="uniform,jittered,sobol-owen",
+                         help="comma-separated (default: %(default)s)")
+    explain.add_argument("--n", type=int, default=64, help="points per pattern (default: 64)")
+    add_trials(explain, 256, "independent patterns, and estimates measured")
+    explain.add_argument("--k-max", type=int, default=None,
+                         help="frequencies summed, |k|_inf <= K (default: max(32, 8 sqrt(n)))")
+    add_seed(explain)
+    add_format(explain, ("markdown", "json"))
+    explain.add_argument("-o", "--output", default=None,
+                         help="figure (.png): spectra and their product")
+    explain.set_defaults(run=run_explain)
+
+
+def markdown(result):
+    lines = [f"# Variance of the estimate of `{result['integrand']}` with {result['n']} points",
+             "", f"Predicted: (1/n) sum over 0 < |k|_inf <= {result['k_max']} of P(k) |f^(k)|^2, "
+             f"P the mean periodogram of {result['trials']} patterns; the tail bound is what "
+             "frequencies beyond K can add if the mean power stays below its outermost-ring "
+             "maximum. Measured: the variance of the estimate over as many independent "
+             "patterns, each under a random toroidal shift (where the identity is exact), and "
+             "unshifted (the sampler as it is).", "",
+             "| sampler | predicted | + tail bound | measured (shifted) | measured (unshifted) "
+             "| largest bands, abs(k) in [r, r+1) |", "|---|---|---|---|---|---|"]
+    for name, v in result["samplers"].items():
+        bands = ", ".join(f"{b['radius'][0]}: {b['variance']:.2e}" for b in v["bands"])
+        lines.append(f"| {name} | {v['predicted_variance']:.3e} ± {v['predicted_variance_se']:.1e} | "
+                     f"{v['tail_bound']:.1e} | {v['measured_variance']:.3e} ± "
+                     f"{v['measured_variance_se']:.1e} | {v['measured_variance_unshifted']:.3e} ± "
+                     f"{v['measured_variance_unshifted_se']:.1e} | {bands} |")
+    return "\n".join(lines) + "\n"
+
+
+def run_explain(args):
+    import json
+    import sys
+
+    from ..explain import explain
+
+    check_suffix(args.output, (".png",), "-o")
+    sampler_names = names(args.samplers)
+    result = explain(args.integrand, sampler_names, args.n, trials=args.trials,
+                     k_max=args.k_max, rng=args.seed)
+    sys.stdout.write(json.dumps(result, indent=1) + "\n" if args.format == "json" else markdown(result))
+    if args.output is not None:
+        from ..figures.plots import explain_figure
+
+        explain_figure(result, args.output, seed=args.seed)
+    return 0
