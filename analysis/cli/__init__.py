@@ -25,15 +25,16 @@ class UsageError(Exception):
 
 
 def _build_parser() -> argparse.ArgumentParser:
-    from . import audit, convergence, explain, figures, pointsets, samples, scenes, stability, sweep, table
+    from . import (audit, convergence, error_spectrum, explain, figures, pointsets, samples, scenes,
+                   stability, sweep, table)
 
     parser = _Parser(prog="samplab", description="Measure how well sampling patterns "
                      "integrate pixels.")
     parser.add_argument("--version", action="version", version=f"samplab {__version__}")
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     commands.required = True
-    for module in (samples, pointsets, audit, explain, scenes, table, figures, stability, sweep,
-                   convergence):
+    for module in (samples, pointsets, audit, explain, scenes, table, error_spectrum, figures,
+                   stability, sweep, convergence):
         module.add_commands(commands)
     return parser
 

@@ -177,3 +177,21 @@ def explain_figure(result, path, seed=0):
     axes[2].legend(fontsize=9)
     fig.suptitle(f"variance from spectra, {result['integrand']}, n = {result['n']}, seed {seed}")
     save(fig, path)
+
+
+def error_spectrum_figure(result, path):
+    """`samplab error-spectrum -o`: each sampler's radial error spectrum, normalised so
+    that independent pixels are flat at 1, with the low-frequency band shaded."""
+    from ..error_spectrum import LOW_FREQUENCY
+
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(8, 5), layout="constrained")
+    for name, v in result["samplers"].items():
+        ax.plot(v["radial"]["frequency"], v["radial"]["power"], "o-", ms=3,
+                label=f"{name}: low-frequency power {v['low_frequency_power']:.2f}, RMSE {v['rmse']:.4f}")
+    ax.axhline(1.0, color="grey", ls="--", lw=1, label="independent pixels")
+    ax.axvspan(0, LOW_FREQUENCY, color="grey", alpha=0.12)
+    ax.set(xlabel="radial frequency (cycles per pixel; Nyquist 0.5)", ylabel="normalised error power",
+           title=f"error spectrum, {result['scene']}, {result['spp']} spp, {result['trials']} renders")
+    ax.legend(fontsize=9)
+    save(fig, path)
