@@ -38,6 +38,11 @@ def add_seed(parser):
                         help="seed of the SeedSequence every trial is spawned from (default: 0)")
 
 
+def add_samplers(parser, default="uniform,jittered,sobol-owen"):
+    parser.add_argument("--samplers", default=default,
+                        help="comma-separated sampler names (default: %(default)s)")
+
+
 def add_trials(parser, default, what="independent patterns"):
     parser.add_argument("--trials", type=int, default=default,
                         help=f"{what} (default: %(default)s)")

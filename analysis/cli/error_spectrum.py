@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._options import add_format, add_seed, add_trials, check_suffix, names
+from ._options import add_format, add_samplers, add_seed, add_trials, check_suffix, names
 
 
 def add_commands(commands):
@@ -11,8 +11,7 @@ def add_commands(commands):
         "the exact reference), flat at 1 for independent pixels; RMSE before and after a blur")
     spec.add_argument("--scene", default="rect-defocus",
                       help="built-in name or scene file (default: %(default)s)")
-    spec.add_argument("--samplers", default="uniform,jittered,sobol-owen",
-                      help="comma-separated (default: %(default)s)")
+    add_samplers(spec)
     spec.add_argument("--spp", type=int, default=4, help="samples per pixel (default: 4)")
     add_trials(spec, 8, "independent renders")
     add_seed(spec)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ._options import add_format, add_seed, add_trials, check_suffix, names
+from ._options import add_format, add_samplers, add_seed, add_trials, check_suffix, names
 
 
 def add_commands(commands):
@@ -11,8 +11,7 @@ def add_commands(commands):
         "spectrum, (1/n) sum P(k) |f^(k)|^2, against the measured one")
     explain.add_argument("--integrand", default="disk",
                          help="disk, triangle, step, gaussian or bilinear (default: disk)")
-    explain.add_argument("--samplers", default="uniform,jittered,sobol-owen",
-                         help="comma-separated (default: %(default)s)")
+    add_samplers(explain)
     explain.add_argument("--n", type=int, default=64, help="points per pattern (default: 64)")
     add_trials(explain, 256, "independent patterns, and estimates measured")
     explain.add_argument("--k-max", type=int, default=None,
