@@ -8,9 +8,10 @@ import pytest
 NOTEBOOKS = sorted((Path(__file__).parents[1] / "notebooks").glob("*.ipynb"))
 
 
-def test_there_are_four_lecture_notebooks():
+def test_there_are_five_lecture_notebooks():
     assert [p.stem for p in NOTEBOOKS] == ["01-camera", "02-stratification",
-                                            "03-pixel-and-lens", "04-speed-vs-accuracy"]
+                                            "03-pixel-and-lens", "04-speed-vs-accuracy",
+                                            "05-explain"]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
