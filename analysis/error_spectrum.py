@@ -54,7 +54,8 @@ def low_frequency_power(spectrum):
 def error_spectrum(scene, sampler_names, spp, trials=8, *, rng=None, strategy="shuffled"):
     """Per sampler, over ``trials`` renders against the scene's reference: ``{"rmse",
     "rmse_blur": {"1": .., "2": ..}, "radial": {"frequency", "power"},
-    "low_frequency_power"}``; every trial from its own spawned seed."""
+    "low_frequency_power", "strategy"}``; every trial from its own spawned seed. A screen
+    sampler (zsobol) always draws jointly, the others with ``strategy``."""
     from scipy.ndimage import gaussian_filter
 
     import samplers
@@ -71,8 +72,9 @@ def error_spectrum(scene, sampler_names, spp, trials=8, *, rng=None, strategy="s
            "reference_exact": bool(ref.exact), "samplers": {}}
     for name, seeds in zip(sampler_names, root.spawn(len(sampler_names))):
         spectra, rmse, blurred = [], [], {str(int(s)): [] for s in BLURS}
+        used = "joint" if samplers.info(name).screen else strategy
         for seed in seeds.spawn(trials):
-            error = render(scene, name, spp, strategy=strategy, rng=seed) - ref.image
+            error = render(scene, name, spp, strategy=used, rng=seed) - ref.image
             spectra.append(normalised_spectrum(error))
             rmse.append(float(np.sqrt(np.mean(error**2))))
             for sigma in BLURS:
@@ -84,5 +86,5 @@ def error_spectrum(scene, sampler_names, spp, trials=8, *, rng=None, strategy="s
             "rmse": float(np.mean(rmse)),
             "rmse_blur": {k: float(np.mean(v)) for k, v in blurred.items()},
             "radial": {"frequency": frequency.tolist(), "power": power.tolist()},
-            "low_frequency_power": low_frequency_power(mean)}
+            "low_frequency_power": low_frequency_power(mean), "strategy": used}
     return out

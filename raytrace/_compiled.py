@@ -110,7 +110,7 @@ def _owen_columns(groups, parts, spp, count):
     return digits, seeds
 
 
-def kernel_tracer(scene, camera, world, sampler, spp, strategy):
+def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None):
     """A function (pixels, generator) -> pixel means through the compiled kernels."""
     from . import _kernels
 
@@ -126,7 +126,8 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy):
     forms = compiled_forms(sampler, strategy, groups)
     if forms is None:
         def trace(pixels, gen):
-            samples = camera_samples(scene, sampler, spp, strategy, gen, len(pixels))
+            samples = camera_samples(scene, sampler, spp, strategy, gen, len(pixels), pixels,
+                                     screen_seed)
             return _kernels.pixel_means(samples, pixels, *scene_args, time_index)
         return trace
     names = group_names(groups)

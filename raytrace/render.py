@@ -11,14 +11,14 @@ from samplers import as_generator, check_int, get, info
 
 from ._compiled import choose_engine, kernel_tracer
 from .camera import ThinLensCamera
-from .samples import camera_samples, sample_groups
+from .samples import camera_samples, is_screen, sample_groups
 from .worlds import shade, world_in_camera
 
 STRATEGIES = ("shuffled", "joint", "identity")
 CHUNK_RAYS = 1 << 16          # ~64k rays a chunk: measured ~7x faster than one huge array
 
 
-def trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, gen):
+def trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, gen, screen_seed=None):
     """Values of ``spp`` camera samples in each of ``pixels`` (flat indices): (P, spp).
 
     ``world`` is the scene's world brought into camera space (`world_in_camera`), or
@@ -28,7 +28,7 @@ def trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, gen):
     has_lens, has_time = len(groups) > 1 and groups[1] == 2, groups[-1] == 1
     t_open, t_close = scene.camera.shutter
     columns = camera.columns
-    s = camera_samples(scene, sampler, spp, strategy, gen, len(pixels))
+    s = camera_samples(scene, sampler, spp, strategy, gen, len(pixels), pixels, screen_seed)
     raster_x = (s[..., 0] + (pixels % columns)[:, None]).ravel()
     raster_y = (s[..., 1] + (pixels // columns)[:, None]).ravel()
     lens = s[..., 2:4].reshape(-1, 2) if has_lens else None
@@ -48,6 +48,9 @@ def check_render_args(sampler, spp, strategy):
     spp = check_int(spp, "spp")
     if strategy not in STRATEGIES:
         raise ValueError(f"strategy must be one of {STRATEGIES}, got {strategy!r}")
+    if not callable(sampler) and info(sampler).screen and strategy != "joint":
+        raise ValueError(f"sampler {sampler!r} lays one sequence over the screen and draws every "
+                         f"dimension at once: use strategy='joint', got {strategy!r}")
     if not callable(sampler) and not info(sampler).accepts(spp):
         try:                                   # the sampler's own words for its sizes
             get(sampler)(spp, info(sampler).default_dim, rng=0)
@@ -114,13 +117,15 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     chunk_rays = check_int(chunk_rays, "chunk_rays")
     workers = os.cpu_count() or 1 if workers is None else check_int(workers, "workers")
     gen = as_generator(rng)
+    # a screen sampler draws every chunk from the image's one seed
+    screen_seed = int(gen.integers(0, 2**63)) if is_screen(sampler) else None
     camera = ThinLensCamera(scene.camera)
     world = world_in_camera(scene.world if world is None else world, camera)
     columns, rows = camera.columns, camera.rows
     total = columns * rows
     kernel = None
     if choose_engine(engine, world, total * spp) == "numba":
-        kernel = kernel_tracer(scene, camera, world, sampler, spp, strategy)
+        kernel = kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed)
     image = np.empty(total)
     per_chunk = max(1, chunk_rays // spp)
     starts = range(0, total, per_chunk)
@@ -135,7 +140,8 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         if kernel is not None:
             image[pixels] = kernel(pixels, chunk_gen)
             return
-        values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, chunk_gen)
+        values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, chunk_gen,
+                              screen_seed)
         image[pixels] = values.mean(axis=1)
 
     jobs = list(zip(starts, seeds))

@@ -8,6 +8,8 @@ shutter is open.
 
 from __future__ import annotations
 
+import numpy as np
+
 from samplers import get, info, stratified_groups
 
 
@@ -23,9 +25,24 @@ def sample_groups(scene) -> tuple[int, ...]:
     return tuple(groups)
 
 
-def camera_samples(scene, sampler, spp, strategy, gen, pixels):
-    """(pixels, spp, sum(groups)) samples in [0, 1): pixel, then lens, then time."""
+def is_screen(sampler):
+    """Whether ``sampler`` correlates pixels on purpose (`SamplerInfo.screen`)."""
+    return not callable(sampler) and info(sampler).screen
+
+
+def camera_samples(scene, sampler, spp, strategy, gen, pixels, where=None, screen_seed=None):
+    """(pixels, spp, sum(groups)) samples in [0, 1): pixel, then lens, then time.
+
+    ``pixels`` is the number of pixels; a screen sampler (`is_screen`) also needs
+    ``where``, their flat indices, and ``screen_seed``, the image's one seed, and draws
+    every dimension at once."""
     groups = sample_groups(scene)
+    if is_screen(sampler):
+        columns, rows = scene.camera.resolution
+        where = np.asarray(where)
+        return get(sampler)(spp, sum(groups), rng=np.random.default_rng(screen_seed), batch=pixels,
+                            pixels=np.stack([where % columns, where // columns], axis=1),
+                            resolution=(columns, rows))
     if strategy == "joint":
         fn = sampler if callable(sampler) else get(sampler)
         return fn(spp, sum(groups), rng=gen, batch=pixels)

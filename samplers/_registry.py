@@ -12,6 +12,7 @@ from ._owen import SOBOL_OWEN_FORM, sobol_owen
 from ._pmj import PMJ02_FORM, pmj02
 from ._qmc import HALTON_FORM, SOBOL_FORM, halton, poisson, sobol
 from ._source import CompiledForm
+from ._zsobol import zsobol, zsobol_accepts
 from ._stratified import (JITTERED_FORM, MULTIJITTER_FORM, NROOKS_FORM, UNIFORM_FORM, grid4d, jittered,
                           multijitter, nrooks, uniform)
 
@@ -31,7 +32,9 @@ class SamplerInfo:
     dimensions 0 and 1 at powers of two, 'progressive', 'randomization', 'rmse_class'
     ('white', 'stratified' or 'net': RMSE slopes on an edge and a smooth integrand),
     'grid' ('balanced': one point per cell of `balanced_factors`; 'pairs': of an s x s
-    grid in every pair of dimensions).
+    grid in every pair of dimensions). A ``screen`` sampler correlates pixels on
+    purpose: the renderer calls it with ``pixels=`` (column, row) per pattern,
+    ``resolution=`` and one seed for the whole image.
     """
 
     name: str
@@ -44,6 +47,7 @@ class SamplerInfo:
     compiled: CompiledForm | None = None
     sizes: Callable[[int], bool] | None = None
     claims: dict = field(default_factory=dict)
+    screen: bool = False
 
     def accepts(self, n: int) -> bool:
         """Whether the sampler takes ``n`` points (an int >= 1)."""
@@ -54,7 +58,7 @@ _REGISTRY: dict[str, SamplerInfo] = {}
 
 
 def register(name, function, *, summary="", reference="", default_dim=2, dims=None,
-             unbiased=True, compiled=None, sizes=None, claims=None, replace=False):
+             unbiased=True, compiled=None, sizes=None, claims=None, screen=False, replace=False):
     """Register ``function(n, dim=2, *, rng=None, batch=None)`` under ``name``.
 
     ``compiled``, a `CompiledForm`, lets compiled consumers (the renderer's numba
@@ -85,7 +89,7 @@ def register(name, function, *, summary="", reference="", default_dim=2, dims=No
                 "projections_even": True}
     _REGISTRY[name] = SamplerInfo(name, function, summary, reference, default_dim,
                                   None if dims is None else tuple(dims), unbiased, compiled, sizes,
-                                  {**defaults, **(claims or {})})
+                                  {**defaults, **(claims or {})}, bool(screen))
 
 
 def unregister(name):
@@ -187,8 +191,10 @@ _CLAIMS = {"uniform": {"rmse_class": "white"}, "jittered": _JITTERED, "grid4d": 
            "oa-jittered": {"grid": "pairs", **_STRATIFIED}, "halton": _STRATIFIED,
            "sobol": {**_NET, "randomization": "affine"},
            "sobol-owen": {**_NET, "randomization": "owen"},
-           "pmj02": {**_NET, "randomization": "owen"}}
-_SIZES = {"nqueens": lambda n: n not in (2, 3), "oa": oa_accepts, "oa-jittered": oa_accepts}
+           "pmj02": {**_NET, "randomization": "owen"},
+           "zsobol": {"latin": "power-of-two", "t_value": 0, "randomization": "owen"}}
+_SIZES = {"nqueens": lambda n: n not in (2, 3), "oa": oa_accepts, "oa-jittered": oa_accepts,
+          "zsobol": zsobol_accepts}
 _BUILTIN = [
     ("uniform", uniform, "independent uniform points", "-", 2, None, True),
     ("jittered", jittered, "one point per cell of the most even grid (a x b, closest to square)",
@@ -216,10 +222,13 @@ _BUILTIN = [
      "Jarosz, Enayet, Kensler, Kilpatrick, Christensen 2019; Bose 1939", 2, None, True),
     ("oa-jittered", oa_jittered, "orthogonal array, jittered variant: every 2D projection "
      "s x s jittered; n = s^2", "Jarosz et al. 2019", 2, None, True),
+    ("zsobol", zsobol, "Z-order Owen-scrambled Sobol over the screen: neighbouring pixels "
+     "take neighbouring blocks, error as blue noise (render with strategy joint)",
+     "Ahmed, Wonka 2020; pbrt-v4 ZSobolSampler", 2, None, True),
     ("poisson", poisson, "Poisson-disk blue noise (Bridson, scipy), exactly n points",
      "Cook 1986; Bridson 2007", 2, None, False),
 ]
 for _args in _BUILTIN:
     register(_args[0], _args[1], summary=_args[2], reference=_args[3], default_dim=_args[4],
              dims=_args[5], unbiased=_args[6], compiled=_FORMS.get(_args[0]),
-             sizes=_SIZES.get(_args[0]), claims=_CLAIMS.get(_args[0]))
+             sizes=_SIZES.get(_args[0]), claims=_CLAIMS.get(_args[0]), screen=_args[0] == "zsobol")

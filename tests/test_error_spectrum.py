@@ -48,7 +48,8 @@ def test_cli(tmp_path):
                           "-o", str(figure)], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
-    assert set(result["samplers"]["uniform"]) == {"rmse", "rmse_blur", "radial", "low_frequency_power"}
+    assert set(result["samplers"]["uniform"]) == {"rmse", "rmse_blur", "radial", "low_frequency_power",
+                                                  "strategy"}
     assert figure.stat().st_size > 10_000
     bad = subprocess.run([sys.executable, "-m", "analysis.cli", "error-spectrum", "--samplers", "nosuch"],
                          capture_output=True, text=True)

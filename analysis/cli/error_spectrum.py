@@ -13,6 +13,9 @@ def add_commands(commands):
                       help="built-in name or scene file (default: %(default)s)")
     add_samplers(spec)
     spec.add_argument("--spp", type=int, default=4, help="samples per pixel (default: 4)")
+    spec.add_argument("--strategy", default="shuffled", choices=("shuffled", "joint", "identity"),
+                      help="how per-pixel samplers pair pixel and lens (default: shuffled; a "
+                      "screen sampler such as zsobol always draws jointly)")
     add_trials(spec, 8, "independent renders")
     add_seed(spec)
     add_format(spec, ("markdown", "json"))
@@ -26,10 +29,10 @@ def markdown(result):
              f"Reference: {result['reference']} (exact: {result['reference_exact']}). "
              "Low-frequency power: the mean of the normalised error spectrum below a quarter "
              "of the pixel Nyquist frequency (independent pixels: 1).", "",
-             "| sampler | RMSE | RMSE after blur 1 px | after blur 2 px | low-frequency power |",
-             "|---|---|---|---|---|"]
+             "| sampler | strategy | RMSE | RMSE after blur 1 px | after blur 2 px | low-frequency power |",
+             "|---|---|---|---|---|---|"]
     for name, v in result["samplers"].items():
-        lines.append(f"| {name} | {v['rmse']:.5f} | {v['rmse_blur']['1']:.5f} | "
+        lines.append(f"| {name} | {v['strategy']} | {v['rmse']:.5f} | {v['rmse_blur']['1']:.5f} | "
                      f"{v['rmse_blur']['2']:.5f} | {v['low_frequency_power']:.3f} |")
     return "\n".join(lines) + "\n"
 
@@ -41,7 +44,8 @@ def run_error_spectrum(args):
     from ..error_spectrum import error_spectrum
 
     check_suffix(args.output, (".png",), "-o")
-    result = error_spectrum(args.scene, names(args.samplers), args.spp, args.trials, rng=args.seed)
+    result = error_spectrum(args.scene, names(args.samplers), args.spp, args.trials, rng=args.seed,
+                            strategy=args.strategy)
     sys.stdout.write(json.dumps(result, indent=1) + "\n" if args.format == "json" else markdown(result))
     if args.output is not None:
         from ..figures.plots import error_spectrum_figure

@@ -1,0 +1,60 @@
+"""zsobol: one Owen-scrambled Sobol sequence over the screen in Morton order."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+import samplers
+from analysis.audit import net_t
+from raytrace import load_scene, render
+from samplers._zsobol import permute_digits
+
+
+def _grid(side):
+    return np.stack(np.meshgrid(np.arange(side), np.arange(side), indexing="xy"), -1).reshape(-1, 2)
+
+
+@settings(max_examples=25, deadline=None)
+@given(log2n=st.integers(0, 6), seed=st.integers(0, 2**32))
+def test_every_pixel_and_every_aligned_block_of_pixels_is_a_net(log2n, seed):
+    n, side = 2**log2n, 8
+    points = samplers.zsobol(n, 4, rng=seed, batch=side * side, pixels=_grid(side), resolution=(side, side))
+    image = points.reshape(side, side, n, 4)
+    for block in (1, 2, 4):                       # a pixel, 2 x 2 and 4 x 4 pixels
+        m = log2n + 2 * (block.bit_length() - 1)
+        for by in range(0, side, block):
+            for bx in range(0, side, block):
+                pts = image[by:by + block, bx:bx + block].reshape(-1, 4)
+                for pair in ((0, 1), (2, 3)):
+                    digits = np.floor(pts[:, pair] * 2**m).astype(np.int64)
+                    assert net_t(digits[:, 0], digits[:, 1], m) == 0, (block, by, bx, pair)
+
+
+def test_digit_permutation_is_a_bijection_on_aligned_blocks():
+    index = np.arange(2**10, dtype=np.uint64)
+    for bits, seed in ((10, 3), (9, 7)):
+        out = permute_digits(index[: 2**bits], bits, seed)
+        assert np.array_equal(np.sort(out), index[: 2**bits])
+        # each aligned block of 4^k (2 x 4^k for an odd number of bits) maps onto one
+        for size in ((4, 16) if bits % 2 == 0 else (2, 8, 32)):
+            blocks = out.reshape(-1, size) // size
+            assert np.all(blocks == blocks[:, :1])
+
+
+def test_renders_are_the_same_on_both_engines_and_for_any_chunking():
+    scene = load_scene("rect-defocus")
+    a = render(scene, "zsobol", 4, strategy="joint", rng=1, engine="numpy")
+    assert np.array_equal(a, render(scene, "zsobol", 4, strategy="joint", rng=1, engine="numba"))
+    assert np.array_equal(a, render(scene, "zsobol", 4, strategy="joint", rng=1, workers=1, chunk_rays=999))
+    assert not np.array_equal(a, render(scene, "zsobol", 4, strategy="joint", rng=2))
+
+
+def test_bad_input():
+    with pytest.raises(ValueError, match="use strategy='joint'"):
+        render("rect-defocus", "zsobol", 4)
+    with pytest.raises(ValueError, match="power of two for sampler 'zsobol'"):
+        samplers.zsobol(12)
+    with pytest.raises(ValueError, match="at most 2\\^32 samples"):
+        samplers.zsobol(256, batch=1, pixels=[[0, 0]], resolution=(8192, 8192))
+    with pytest.raises(ValueError, match="inside resolution"):
+        samplers.zsobol(4, batch=1, pixels=[[9, 0]], resolution=(8, 8))
