@@ -48,7 +48,7 @@ def check_render_args(sampler, spp, strategy):
     spp = check_int(spp, "spp")
     if strategy not in STRATEGIES:
         raise ValueError(f"strategy must be one of {STRATEGIES}, got {strategy!r}")
-    if not callable(sampler) and info(sampler).screen and strategy != "joint":
+    if is_screen(sampler) and strategy != "joint":
         raise ValueError(f"sampler {sampler!r} lays one sequence over the screen and draws every "
                          f"dimension at once: use strategy='joint', got {strategy!r}")
     if not callable(sampler) and not info(sampler).accepts(spp):

@@ -33,13 +33,16 @@ def is_screen(sampler):
 def camera_samples(scene, sampler, spp, strategy, gen, pixels, where=None, screen_seed=None):
     """(pixels, spp, sum(groups)) samples in [0, 1): pixel, then lens, then time.
 
-    ``pixels`` is the number of pixels; a screen sampler (`is_screen`) also needs
-    ``where``, their flat indices, and ``screen_seed``, the image's one seed, and draws
-    every dimension at once."""
+    ``pixels`` is the number of pixels; a screen sampler (`is_screen`) also takes
+    ``where``, their flat indices (default: the first ``pixels``), and ``screen_seed``,
+    the image's one seed, and draws every dimension at once (strategy 'joint')."""
     groups = sample_groups(scene)
     if is_screen(sampler):
+        if strategy != "joint":
+            raise ValueError(f"sampler {sampler!r} lays one sequence over the screen and draws "
+                             f"every dimension at once: use strategy='joint', got {strategy!r}")
         columns, rows = scene.camera.resolution
-        where = np.asarray(where)
+        where = np.arange(pixels) if where is None else np.asarray(where)
         return get(sampler)(spp, sum(groups), rng=np.random.default_rng(screen_seed), batch=pixels,
                             pixels=np.stack([where % columns, where // columns], axis=1),
                             resolution=(columns, rows))
