@@ -22,11 +22,12 @@ from ._qmc import halton, poisson, sobol
 from ._registry import SamplerInfo, get, info, names, register, unregister
 from ._source import CompiledForm
 from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
+from ._bluenoise import dithered, void_and_cluster
 from ._zsobol import zsobol
 from ._validate import ONE_MINUS, as_generator, check_batch, check_int
 
 __all__ = [
-    "CompiledForm", "DISK_MAPS", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
+    "CompiledForm", "DISK_MAPS", "dithered", "void_and_cluster", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
     "balanced_factors", "check_batch", "check_int", "cmj", "concentric_map", "disk_map",
     "fair_integers", "get", "grid4d", "halton", "info", "jittered", "modulo_counts",
     "multijitter", "naive_map", "names", "nqueens", "nqueens_base",

@@ -12,6 +12,7 @@ from ._owen import SOBOL_OWEN_FORM, sobol_owen
 from ._pmj import PMJ02_FORM, pmj02
 from ._qmc import HALTON_FORM, SOBOL_FORM, halton, poisson, sobol
 from ._source import CompiledForm
+from ._bluenoise import dithered
 from ._zsobol import zsobol, zsobol_accepts
 from ._stratified import (JITTERED_FORM, MULTIJITTER_FORM, NROOKS_FORM, UNIFORM_FORM, grid4d, jittered,
                           multijitter, nrooks, uniform)
@@ -181,6 +182,7 @@ _FORMS = {"uniform": UNIFORM_FORM, "jittered": JITTERED_FORM, "nrooks": NROOKS_F
           "nqueens": NQUEENS_FORM, "multijitter": MULTIJITTER_FORM, "cmj": CMJ_FORM,
           "grid4d": JITTERED_FORM, "sobol": SOBOL_FORM, "sobol-owen": SOBOL_OWEN_FORM,
           "pmj02": PMJ02_FORM, "halton": HALTON_FORM, "oa": OA_FORM, "oa-jittered": OA_JITTERED_FORM}
+_SCREEN = {"zsobol", "dithered"}
 _NET = {"latin": "power-of-two", "t_value": 0, "progressive": True, "rmse_class": "net"}
 _STRATIFIED = {"rmse_class": "stratified"}
 _JITTERED = {**_STRATIFIED, "grid": "balanced"}
@@ -225,10 +227,13 @@ _BUILTIN = [
     ("zsobol", zsobol, "Z-order Owen-scrambled Sobol over the screen: neighbouring pixels "
      "take neighbouring blocks, error as blue noise (render with strategy joint)",
      "Ahmed, Wonka 2020; pbrt-v4 ZSobolSampler", 2, None, True),
+    ("dithered", dithered, "one Owen-Sobol pattern per image, shifted per pixel by "
+     "void-and-cluster blue-noise masks (render with strategy joint)",
+     "Georgiev, Fajardo 2016; Ulichney 1993", 2, None, True),
     ("poisson", poisson, "Poisson-disk blue noise (Bridson, scipy), exactly n points",
      "Cook 1986; Bridson 2007", 2, None, False),
 ]
 for _args in _BUILTIN:
     register(_args[0], _args[1], summary=_args[2], reference=_args[3], default_dim=_args[4],
              dims=_args[5], unbiased=_args[6], compiled=_FORMS.get(_args[0]),
-             sizes=_SIZES.get(_args[0]), claims=_CLAIMS.get(_args[0]), screen=_args[0] == "zsobol")
+             sizes=_SIZES.get(_args[0]), claims=_CLAIMS.get(_args[0]), screen=_args[0] in _SCREEN)

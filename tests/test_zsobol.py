@@ -58,3 +58,26 @@ def test_bad_input():
         samplers.zsobol(256, batch=1, pixels=[[0, 0]], resolution=(8192, 8192))
     with pytest.raises(ValueError, match="inside resolution"):
         samplers.zsobol(4, batch=1, pixels=[[9, 0]], resolution=(8, 8))
+
+
+def test_void_and_cluster_mask_is_a_permutation_of_ranks_and_blue():
+    from samplers import void_and_cluster
+
+    mask = void_and_cluster(64, 0)
+    assert np.array_equal(np.sort(mask.ravel()), (np.arange(4096) + 0.5) / 4096)
+    power = np.abs(np.fft.fft2(mask - mask.mean())) ** 2
+    radius = np.hypot(np.fft.fftfreq(64)[:, None], np.fft.fftfreq(64)[None, :])
+    low = power[(radius > 0) & (radius < 0.125)].mean() / power[radius > 0].mean()
+    assert low < 0.01                        # white noise: 1
+    assert not np.array_equal(mask, void_and_cluster(64, 1))
+
+
+def test_dithered_shifts_one_pattern_per_pixel_and_renders_alike_everywhere():
+    pixels = np.array([[0, 0], [1, 0], [5, 9]])
+    p = samplers.dithered(8, 2, rng=4, batch=3, pixels=pixels)
+    differences = (p[1] - p[0]) % 1.0              # the same shift for every point
+    assert np.allclose(differences, differences[0], atol=1e-12)
+    scene = load_scene("rect-defocus")
+    a = render(scene, "dithered", 4, strategy="joint", rng=1, engine="numpy")
+    assert np.array_equal(a, render(scene, "dithered", 4, strategy="joint", rng=1, engine="numba",
+                                    chunk_rays=777))
