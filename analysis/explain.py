@@ -67,12 +67,16 @@ def explain(integrand, sampler_names, n, *, trials=256, k_max=None, rng=None):
     {"predicted_variance", "predicted_variance_se", "tail_bound", "measured_variance",
     "measured_variance_se", "measured_variance_unshifted",
     "measured_variance_unshifted_se", "bands", "radial_power", "radial_contribution"}}}``
-    (radial lists indexed by the ring r <= |k| < r + 1);
+    (radial lists indexed by the ring r <= |k| < r + 1), and per sampler the exponent b
+    of its spectrum's rise at low frequency with the RMSE slopes Pilleboue et al.'s table
+    predicts from it on an edge (disk) and a smooth integrand (Gaussian), beside those
+    `analysis.convergence` measures at 16 .. 1024 points;
     every sampler draws from its own spawned seeds (patterns for the spectrum, shifted
     and unshifted estimates).
     """
     import samplers
 
+    from .convergence import convergence
     from .integrands import get_integrand
 
     if integrand not in FOURIER_INTEGRANDS:
@@ -100,10 +104,44 @@ def explain(integrand, sampler_names, n, *, trials=256, k_max=None, rng=None):
         plain = np.asarray(fn(n, 2, rng=np.random.default_rng(plain_seed), batch=trials))
         measured, measured_se = _variance_with_se(function(shifted).mean(axis=1))
         unshifted, unshifted_se = _variance_with_se(function(plain).mean(axis=1))
+        exponent = spectral_exponent(name, n, rng=np.random.default_rng(spectrum_seed))
+        measured_slopes = {}
+        for which, seed in zip(("disk", "gaussian"), plain_seed.spawn(2)):
+            curve = convergence(which, [name], counts=(16, 64, 256, 1024), trials=128, rng=seed)
+            measured_slopes[which] = curve["samplers"][name]["slope"]
         out["samplers"][name] = {
+            "spectral_exponent": exponent, "predicted_slopes": predicted_slopes(exponent),
+            "measured_slopes": measured_slopes,
             "predicted_variance": prediction, "predicted_variance_se": se, "tail_bound": tail,
             "measured_variance": measured, "measured_variance_se": measured_se,
             "measured_variance_unshifted": unshifted, "measured_variance_unshifted_se": unshifted_se,
             "bands": bands, "radial_power": power.tolist(),
             "radial_contribution": contribution.tolist()}
     return out
+
+
+def spectral_exponent(name, n, trials=64, rng=0):
+    """b in P(k) ~ |k|^b over the low rings 1 <= |k| <= sqrt(n) / 2 (a least-squares fit
+    of log mean power on log |k|, rings with zero power left out): 0 for white noise,
+    about 2 for jittered (1.7 measured at 1024 points), larger for the step-like spectra
+    of scrambled nets (3.0 for sobol-owen)."""
+    import samplers
+
+    from .spectrum import periodogram, radial_average
+
+    k_max = max(4, int(np.sqrt(n)))
+    patterns = np.asarray(samplers.get(name)(n, 2, rng=rng, batch=trials))
+    mean = np.mean([periodogram(p, k_max) for p in patterns], axis=0)
+    radius, power = radial_average(mean)
+    keep = (radius >= 1) & (radius <= np.sqrt(n) / 2) & (power > 0)
+    slope = np.polyfit(np.log(radius[keep]), np.log(power[keep]), 1)[0]
+    return float(slope)
+
+
+def predicted_slopes(b, dim=2):
+    """RMSE slopes Pilleboue et al. (2015, table 1) give for a power spectrum rising as
+    |k|^b near 0 in ``dim`` dimensions: variance N^-(1 + min(b, 1)/d) for the worst case
+    (an integrand with a boundary, like the disk) and N^-(1 + b/d) for the best (a
+    smooth one), halved for the RMSE."""
+    b = max(float(b), 0.0)
+    return {"disk": -(1.0 + min(b, 1.0) / dim) / 2.0, "gaussian": -(1.0 + b / dim) / 2.0}

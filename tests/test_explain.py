@@ -93,3 +93,20 @@ def test_cli_json_figure_and_errors(tmp_path):
                              capture_output=True, text=True)
         assert bad.returncode == 2 and words in bad.stderr and len(bad.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "x.jpg").exists()
+
+
+def test_convergence_predicted_from_the_spectrum_beside_the_measured_slope():
+    """The rise of the spectrum at low frequency gives the edge slope: -1/2 for white
+    noise (flat spectrum), -3/4 for stratified ones, within 0.1 of what
+    `analysis.convergence` measures; the smooth slope is predicted no steeper than the
+    measured one (the fitted exponent underestimates a step-like rise)."""
+    from analysis.explain import predicted_slopes
+
+    assert predicted_slopes(0.0) == {"disk": -0.5, "gaussian": -0.5}
+    assert predicted_slopes(2.0) == {"disk": -0.75, "gaussian": -1.0}    # jittered, 2D
+    result = explain("disk", ["uniform", "jittered"], 256, trials=64, rng=1)
+    for name, v in result["samplers"].items():
+        assert abs(v["predicted_slopes"]["disk"] - v["measured_slopes"]["disk"]) < 0.1, name
+        assert v["predicted_slopes"]["gaussian"] >= v["measured_slopes"]["gaussian"] - 0.1, name
+    assert abs(result["samplers"]["uniform"]["spectral_exponent"]) < 0.3
+    assert 1.2 < result["samplers"]["jittered"]["spectral_exponent"] < 2.5

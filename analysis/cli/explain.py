@@ -39,6 +39,15 @@ def markdown(result):
                      f"{v['tail_bound']:.1e} | {v['measured_variance']:.3e} ± "
                      f"{v['measured_variance_se']:.1e} | {v['measured_variance_unshifted']:.3e} ± "
                      f"{v['measured_variance_unshifted_se']:.1e} | {bands} |")
+    lines += ["", "Convergence predicted from the spectrum's rise P(k) ~ |k|^b at low frequency "
+              "(Pilleboue et al. 2015, table 1: RMSE slope -(1 + min(b, 1)/2)/2 on an edge, "
+              "-(1 + b/2)/2 on a smooth integrand) beside the slopes measured at 16 .. 1024 points:",
+              "", "| sampler | b | disk predicted | disk measured | Gaussian predicted | Gaussian measured |",
+              "|---|---|---|---|---|---|"]
+    for name, v in result["samplers"].items():
+        p, m = v["predicted_slopes"], v["measured_slopes"]
+        lines.append(f"| {name} | {v['spectral_exponent']:.2f} | {p['disk']:.2f} | {m['disk']:.2f} | "
+                     f"{p['gaussian']:.2f} | {m['gaussian']:.2f} |")
     return "\n".join(lines) + "\n"
 
 
