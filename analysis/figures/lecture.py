@@ -259,6 +259,15 @@ def adaptive(path, quick):
     save(fig, path)
 
 
+def explain_spectra(path, quick):
+    from ..explain import explain
+    from .plots import explain_figure
+
+    result = explain("disk", ["uniform", "jittered", "sobol-owen"], 64,
+                     trials=128 if quick else 512, rng=0)
+    explain_figure(result, path, seed=0)
+
+
 FIGURES = {
     "gallery": (gallery, "one pattern per sampler at n = 16 and 256, strata drawn"),
     "spectra": (spectra, "mean periodograms and radial averages"),
@@ -272,6 +281,8 @@ FIGURES = {
     "pareto": (pareto, "RMSE against seconds per render, Pareto frontier"),
     "variance": (variance, "variance map and adaptive blur"),
     "adaptive": (adaptive, "four-corner subdivision depth and variance-adaptive sample counts"),
+    "explain": (explain_spectra, "variance from spectra: the disk's power, the samplers' "
+                "spectra and their product, predicted and measured variances"),
 }
 
 
