@@ -8,7 +8,7 @@ from functools import lru_cache
 import numpy as np
 
 from ._owen import sobol_owen
-from ._validate import ONE_MINUS, as_generator, check_batch, check_int
+from ._validate import ONE_MINUS, as_generator, check_batch, check_int, check_pixels
 
 MASK_SIDE = 64
 _SIGMA = 1.5
@@ -111,9 +111,7 @@ def dithered(n, dim=2, *, rng=None, batch=None, pixels=None, resolution=None):
     if pixels is None:
         index = np.arange(count)
         pixels = np.stack([index % MASK_SIDE, index // MASK_SIDE], axis=1)
-    pixels = np.asarray(pixels, dtype=np.int64).reshape(-1, 2)
-    if len(pixels) != count or np.any(pixels < 0):
-        raise ValueError(f"pixels must be {count} non-negative (column, row) pairs, got shape {pixels.shape}")
+    pixels = check_pixels(pixels, count)
     gen = as_generator(rng)
     base = sobol_owen(n, dim, rng=gen)                                    # (n, dim), shared
     offsets = gen.integers(0, MASK_SIDE, size=(dim, 2))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Callable
 
 from ._cmj import CMJ_FORM, cmj
@@ -124,8 +125,10 @@ def info(name) -> SamplerInfo:
 ENTRY_POINT_GROUP = "samplab.samplers"
 
 
+@lru_cache(maxsize=1)
 def _entry_points() -> dict:
-    """{name: entry point} of the installed packages' samplers."""
+    """{name: entry point} of the installed packages' samplers, read once a process
+    (scanning the installed distributions costs milliseconds, and names() is asked often)."""
     from importlib.metadata import entry_points
 
     return {point.name: point for point in entry_points(group=ENTRY_POINT_GROUP)}

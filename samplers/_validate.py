@@ -52,3 +52,11 @@ def finish(points: np.ndarray, batch: int | None) -> np.ndarray:
     """
     np.minimum(points, ONE_MINUS, out=points)
     return points[0] if batch is None else points
+
+
+def check_pixels(pixels, count):
+    """(count, 2) int64 pixel (column, row) pairs for a screen sampler, or ValueError."""
+    pixels = np.asarray(pixels, dtype=np.int64).reshape(-1, 2)
+    if len(pixels) != count or np.any(pixels < 0):
+        raise ValueError(f"pixels must be {count} non-negative (column, row) pairs, got shape {pixels.shape}")
+    return pixels

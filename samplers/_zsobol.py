@@ -10,7 +10,7 @@ import numpy as np
 
 from ._owen import nested_uniform_scramble
 from ._qmc import _sobol_direction_numbers
-from ._validate import ONE_MINUS, as_generator, check_batch, check_int
+from ._validate import ONE_MINUS, as_generator, check_batch, check_int, check_pixels
 
 _U64 = np.uint64
 # the 24 permutations of a base-4 digit
@@ -130,9 +130,7 @@ def zsobol(n, dim=2, *, rng=None, batch=None, pixels=None, resolution=None):
     if pixels is None:
         pixels, tile = _square_tile(count)
         resolution = tile if resolution is None else resolution
-    pixels = np.asarray(pixels, dtype=np.int64).reshape(-1, 2)
-    if len(pixels) != count or np.any(pixels < 0):
-        raise ValueError(f"pixels must be {count} non-negative (column, row) pairs, got shape {pixels.shape}")
+    pixels = check_pixels(pixels, count)
     if resolution is None:
         resolution = tuple(int(v) + 1 for v in pixels.max(axis=0))
     side_bits = max((max(int(resolution[0]), int(resolution[1])) - 1).bit_length(), 1)
