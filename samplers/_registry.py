@@ -179,8 +179,8 @@ def names() -> list[str]:
     return list(_REGISTRY) + [name for name in _entry_points() if name not in _REGISTRY]
 
 
-# every built-in sampler but poisson (serial dart throwing inside scipy, whose draws
-# cannot be taken apart from its points)
+# every built-in per-pixel sampler but poisson (serial dart throwing inside scipy, whose
+# draws cannot be taken apart from its points); the screen samplers are drawn by numpy
 _FORMS = {"uniform": UNIFORM_FORM, "jittered": JITTERED_FORM, "nrooks": NROOKS_FORM,
           "nqueens": NQUEENS_FORM, "multijitter": MULTIJITTER_FORM, "cmj": CMJ_FORM,
           "grid4d": JITTERED_FORM, "sobol": SOBOL_FORM, "sobol-owen": SOBOL_OWEN_FORM,
