@@ -37,29 +37,66 @@ def _mix(z):
     return z ^ (z >> _U64(31))
 
 
-def permute_digits(index, bits, seed):
+def _digit_levels(bits):
+    """The shift of each base-4 digit, most significant first, and whether a last
+    base-2 digit (an odd ``bits``) follows."""
+    return list(range(bits - 2, -1, -2)), bits % 2 == 1
+
+
+_FLAT_PERMUTATIONS4 = _PERMUTATIONS4.ravel()
+
+
+def _permute_level(index, shift, level, seed):
+    """Level ``level``'s digit of ``index``, permuted by a hash of the digits above
+    (one of the 24 chosen by the hash's top 32 bits scaled to 24, no division)."""
+    higher = index >> _U64(shift + 2)
+    digit = (index >> _U64(shift)) & _U64(3)
+    hashed = _mix(higher * _U64(0x9E3779B97F4A7C15) ^ _U64(seed) ^ _U64(level))
+    choice = ((hashed >> _U64(32)) * _U64(24)) >> _U64(32)
+    flat = (choice * _U64(4) + digit).astype(np.intp)
+    return _FLAT_PERMUTATIONS4[flat] << _U64(shift)
+
+
+def _permute_last_bit(index, level, seed):
+    flip = _mix((index >> _U64(1)) * _U64(0xD1B54A32D192ED03) ^ _U64(seed) ^ _U64(level)) & _U64(1)
+    return (index & _U64(1)) ^ flip
+
+
+def permute_digits(index, bits, seed, low_bits=None):
     """``index`` (uint64, ``bits`` significant bits) with each base-4 digit, from the
     most significant, permuted by one of the 24 permutations chosen by a hash of the
     digits above it and the seed (an odd ``bits`` leaves a last base-2 digit, flipped
     by a hashed bit). Aligned blocks of 4^k indices (2 x 4^k for odd ``bits``) map
     onto aligned blocks, so each pixel, whose Morton index sits above its log2 n sample
-    bits, keeps a whole block of the sequence, as does every aligned square of pixels."""
-    out = np.zeros_like(index)
+    bits, keeps a whole block of the sequence, as does every aligned square of pixels.
+
+    With ``low_bits`` = b, ``index`` is a pair (prefixes (count,), all (count, m)) of
+    the same indices: the digits wholly above bit b, which depend on the prefix alone,
+    are permuted once per prefix, the rest per index (the same result, far fewer
+    hashes when m is large)."""
+    shifts, last = _digit_levels(bits)
     with np.errstate(over="ignore"):
-        shift = bits - 2
-        level = 0
-        while shift >= 0:
-            higher = index >> _U64(shift + 2)
-            digit = (index >> _U64(shift)) & _U64(3)
-            choice = _mix(higher * _U64(0x9E3779B97F4A7C15) ^ _U64(seed) ^ _U64(level)) % _U64(24)
-            out |= _PERMUTATIONS4[choice.astype(np.intp), digit.astype(np.intp)] << _U64(shift)
-            shift -= 2
-            level += 1
-        if bits % 2:                                   # the last base-2 digit
-            higher = index >> _U64(1)
-            flip = _mix(higher * _U64(0xD1B54A32D192ED03) ^ _U64(seed) ^ _U64(level)) & _U64(1)
-            out |= (index & _U64(1)) ^ flip
-    return out
+        if low_bits is None:
+            out = np.zeros_like(index)
+            for level, shift in enumerate(shifts):
+                out |= _permute_level(index, shift, level, seed)
+            if last:
+                out |= _permute_last_bit(index, len(shifts), seed)
+            return out
+        prefix, full = index
+        out = np.zeros_like(full)
+        high = np.zeros_like(prefix)
+        for level, shift in enumerate(shifts):
+            if shift >= low_bits:
+                high |= _permute_level(prefix, shift, level, seed)
+            else:
+                out |= _permute_level(full, shift, level, seed)
+        if last:
+            if low_bits == 0:
+                high |= _permute_last_bit(prefix, len(shifts), seed)
+            else:
+                out |= _permute_last_bit(full, len(shifts), seed)
+        return out | high[:, None]
 
 
 def _sobol_natural(index, direction):
@@ -145,15 +182,23 @@ def zsobol(n, dim=2, *, rng=None, batch=None, pixels=None, resolution=None):
     pairs = (dim + 1) // 2
     seeds = gen.integers(0, 2**32, size=dim + pairs, dtype=np.uint64)
     morton = _morton(pixels[:, 0].astype(_U64), pixels[:, 1].astype(_U64), side_bits)
-    index = (morton[:, None] << _U64(log2n)) | np.arange(n, dtype=_U64)[None, :]
+    prefix = morton << _U64(log2n)
+    index = prefix[:, None] | np.arange(n, dtype=_U64)[None, :]
     # every pair of dimensions takes Sobol's first two (a (0, 2)-sequence; later Sobol
     # pairs are not), with its own digit permutation and Owen seeds, as pbrt-v4 does
     direction = _sobol_direction_numbers(2, bits).T                     # (bits, 2)
+    low_mask = _U64((1 << log2n) - 1)
     points = np.empty((count, n, dim))
     for pair in range(pairs):
-        permuted = permute_digits(index, bits, int(seeds[dim + pair]))
+        permuted = permute_digits((prefix, index), bits, int(seeds[dim + pair]), low_bits=log2n)
+        high = permuted[:, 0] & ~low_mask                  # the pixel's block, after permuting
+        low = (permuted & low_mask).astype(np.intp)
         for d in range(2 * pair, min(2 * pair + 2, dim)):
-            digits = _sobol_natural(permuted, direction[:, d - 2 * pair])
+            # Sobol digits: the XOR of the high bits' direction numbers (one per pixel)
+            # and of the low bits' (a table of the n sample indices)
+            column = direction[:, d - 2 * pair]
+            table = _sobol_natural(np.arange(n, dtype=_U64), column)
+            digits = _sobol_natural(high, column)[:, None] ^ table[low]
             scrambled = nested_uniform_scramble(digits, seeds[d].astype(np.uint32))
             points[..., d] = np.minimum(scrambled * (1.0 / 2.0**32), ONE_MINUS)
     return points if batch else points[0]
