@@ -31,25 +31,32 @@ def _variance_with_se(values):
     return variance, float(np.sqrt(se2))
 
 
-def predicted_variance(patterns, integrand, k_max):
+def predicted_variance(patterns, power_f, beyond):
     """(prediction, its standard error over patterns, tail bound, bands, radial mean
-    power, radial contribution to the variance) for patterns
-    (T, n, 2). The tail beyond K is bounded by (largest mean power on the outermost
-    ring) x (the energy of f beyond K, from Parseval) / n, valid if the mean power
-    stays below that level beyond K; ``bands`` are the contributions of the annuli
-    r <= |k| < r + 1, largest first."""
+    power, radial contribution to the variance) for patterns (T, n, 2), given
+    ``power_f`` = |f^(k)|^2 on [-K, K]^2 and ``beyond``, the energy of f outside it.
+    The tail beyond K is bounded by (largest mean power on the outermost ring) x
+    ``beyond`` / n, valid if the mean power stays below that level beyond K; ``bands``
+    are the contributions of the annuli r <= |k| < r + 1, largest first (from the mean
+    periodogram of the first 64 patterns)."""
     from .spectrum import periodogram
 
     count, n, _ = patterns.shape
-    weight = np.abs(coefficients(integrand, k_max)) ** 2
+    k_max = (power_f.shape[0] - 1) // 2
+    weight = power_f.copy()
     weight[k_max, k_max] = 0.0                                     # k = 0 is the integral
-    per_pattern = np.array([float(np.sum(periodogram(p, k_max) * weight)) / n for p in patterns])
+    per_pattern = np.empty(count)
+    summed = np.zeros_like(weight)
+    for t, p in enumerate(patterns):                               # each periodogram once
+        spectrum = periodogram(p, k_max)
+        per_pattern[t] = float(np.sum(spectrum * weight)) / n
+        if t < 64:
+            summed += spectrum
+    mean_p = summed / min(count, 64)
     prediction = float(per_pattern.mean())
     se = float(per_pattern.std(ddof=1) / np.sqrt(count)) if count > 1 else float("nan")
-    mean_p = np.mean([periodogram(p, k_max) for p in patterns[: min(count, 64)]], axis=0)
     ks = np.arange(-k_max, k_max + 1)
     outer = np.maximum(np.abs(ks)[:, None], np.abs(ks)[None, :]) == k_max
-    beyond = max(energy(integrand) - float(np.sum(np.abs(coefficients(integrand, k_max)) ** 2)), 0.0)
     tail = float(mean_p[outer].max()) * beyond / n
     radius = np.floor(np.hypot(ks[:, None], ks[None, :])).astype(int)
     contribution = np.bincount(radius.ravel(), weights=(mean_p * weight).ravel() / n)
@@ -88,7 +95,9 @@ def explain(integrand, sampler_names, n, *, trials=256, k_max=None, rng=None):
     root = rng if isinstance(rng, np.random.SeedSequence) else np.random.SeedSequence(rng)
     ks = np.arange(-k_max, k_max + 1)
     ring = np.floor(np.hypot(ks[:, None], ks[None, :])).astype(int).ravel()
-    weight = np.abs(coefficients(integrand, k_max)) ** 2
+    power_f = np.abs(coefficients(integrand, k_max)) ** 2        # once for every sampler
+    beyond = max(energy(integrand) - float(power_f.sum()), 0.0)
+    weight = power_f.copy()
     weight[k_max, k_max] = 0.0
     out = {"integrand": integrand, "n": n, "k_max": k_max, "trials": trials,
            "integrand_radial_energy": np.bincount(ring, weights=weight.ravel())[: k_max + 1].tolist(),
@@ -97,7 +106,7 @@ def explain(integrand, sampler_names, n, *, trials=256, k_max=None, rng=None):
         fn = samplers.get(name)
         spectrum_seed, shifted_seed, plain_seed = seeds.spawn(3)
         patterns = np.asarray(fn(n, 2, rng=np.random.default_rng(spectrum_seed), batch=trials))
-        prediction, se, tail, bands, power, contribution = predicted_variance(patterns, integrand, k_max)
+        prediction, se, tail, bands, power, contribution = predicted_variance(patterns, power_f, beyond)
         gen = np.random.default_rng(shifted_seed)
         shifted = np.asarray(fn(n, 2, rng=gen, batch=trials))
         shifted = (shifted + gen.random((trials, 1, 2))) % 1.0

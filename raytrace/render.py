@@ -11,7 +11,7 @@ from samplers import as_generator, check_int, get, info
 
 from ._compiled import choose_engine, kernel_tracer
 from .camera import ThinLensCamera
-from .samples import camera_samples, is_screen, sample_groups
+from .samples import camera_samples, check_screen_strategy, is_screen, sample_groups
 from .worlds import shade, world_in_camera
 
 STRATEGIES = ("shuffled", "joint", "identity")
@@ -48,9 +48,7 @@ def check_render_args(sampler, spp, strategy):
     spp = check_int(spp, "spp")
     if strategy not in STRATEGIES:
         raise ValueError(f"strategy must be one of {STRATEGIES}, got {strategy!r}")
-    if is_screen(sampler) and strategy != "joint":
-        raise ValueError(f"sampler {sampler!r} lays one sequence over the screen and draws every "
-                         f"dimension at once: use strategy='joint', got {strategy!r}")
+    check_screen_strategy(sampler, strategy)
     if not callable(sampler) and not info(sampler).accepts(spp):
         try:                                   # the sampler's own words for its sizes
             get(sampler)(spp, info(sampler).default_dim, rng=0)

@@ -30,6 +30,13 @@ def is_screen(sampler):
     return not callable(sampler) and info(sampler).screen
 
 
+def check_screen_strategy(sampler, strategy):
+    """A screen sampler draws every dimension at once: ValueError unless 'joint'."""
+    if is_screen(sampler) and strategy != "joint":
+        raise ValueError(f"sampler {sampler!r} lays one sequence over the screen and draws "
+                         f"every dimension at once: use strategy='joint', got {strategy!r}")
+
+
 def camera_samples(scene, sampler, spp, strategy, gen, pixels, where=None, screen_seed=None):
     """(pixels, spp, sum(groups)) samples in [0, 1): pixel, then lens, then time.
 
@@ -38,9 +45,7 @@ def camera_samples(scene, sampler, spp, strategy, gen, pixels, where=None, scree
     the image's one seed, and draws every dimension at once (strategy 'joint')."""
     groups = sample_groups(scene)
     if is_screen(sampler):
-        if strategy != "joint":
-            raise ValueError(f"sampler {sampler!r} lays one sequence over the screen and draws "
-                             f"every dimension at once: use strategy='joint', got {strategy!r}")
+        check_screen_strategy(sampler, strategy)
         columns, rows = scene.camera.resolution
         where = np.arange(pixels) if where is None else np.asarray(where)
         return get(sampler)(spp, sum(groups), rng=np.random.default_rng(screen_seed), batch=pixels,

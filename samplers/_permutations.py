@@ -18,6 +18,12 @@ def permutation_draws(gen, shape, k):
     uniform), else the permutations themselves (`Generator.permuted`)."""
     if k <= CODED_MAX:
         return gen.integers(0, math.factorial(k), size=shape, dtype=np.uint64)
+    return shuffled_ranges(gen, shape, k)
+
+
+def shuffled_ranges(gen, shape, k):
+    """``shape`` permutations of range(k) by numpy's Fisher-Yates per slice
+    (`Generator.permuted` draws its bounded integers without modulo bias), intp."""
     perms = np.empty(shape + (k,), dtype=np.intp)
     perms[...] = np.arange(k)
     return gen.permuted(perms, axis=-1, out=perms)

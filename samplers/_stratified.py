@@ -7,7 +7,8 @@ import math
 import numpy as np
 
 from ._factor import balanced_factors
-from ._permutations import compiled_decode, permutation_draws, permutations_from_draws
+from ._permutations import (compiled_decode, permutation_draws, permutations_from_draws,
+                            shuffled_ranges)
 from ._source import CompiledForm
 from ._validate import ONE_MINUS, as_generator, check_batch, check_dim_allowed, check_int, finish
 
@@ -142,15 +143,6 @@ def grid4d(n, dim=4, *, rng=None, batch=None):
     return jittered(n, dim, rng=rng, batch=batch)
 
 
-def _random_permutations(gen: np.random.Generator, shape: tuple[int, ...], n: int) -> np.ndarray:
-    """Independent uniformly random permutations of range(n), ``shape + (n,)``."""
-    perms = np.empty(shape + (n,), dtype=np.intp)
-    perms[...] = np.arange(n)
-    # Generator.permuted is a fair Fisher-Yates per slice (bounded integers are drawn
-    # without modulo bias), so no home-made shuffle is needed.
-    return gen.permuted(perms, axis=-1, out=perms)
-
-
 def nrooks(n, dim=2, *, rng=None, batch=None):
     """N-rooks (Latin hypercube) points.
 
@@ -199,7 +191,7 @@ def _nrooks_draws(gen, count, n, dim):
     """nrooks' draws: the jitter (count, n, dim), then a permutation of the n intervals
     per pattern and dimension after the first."""
     jitter = gen.random((count, n, dim))
-    perms = _random_permutations(gen, (count, dim - 1), n) if dim > 1 else None
+    perms = shuffled_ranges(gen, (count, dim - 1), n) if dim > 1 else None
     return jitter, perms
 
 

@@ -21,11 +21,15 @@ def test_codes_are_a_bijection_onto_all_permutations(k):
     assert np.array_equal(np.sort(perms, axis=1), np.tile(np.arange(k), (len(perms), 1)))
 
 
-def test_the_table_is_the_division_loop():
-    from samplers._permutations import _decode, _table
+def test_the_table_is_the_compiled_loop_for_every_code():
+    """The table (numpy's division loop, used up to 8 elements) against the separately
+    written compiled decoder, on every code: the table was built from the former, so
+    only the latter can catch it."""
+    from samplers._permutations import _table
 
     for k in range(1, 9):
-        assert np.array_equal(_table(k), _decode(np.arange(math.factorial(k), dtype=np.uint64), k))
+        codes = np.arange(math.factorial(k), dtype=np.uint64)
+        assert np.array_equal(_table(k), kernels.coded_permutations(codes, k))
 
 
 def test_drawn_permutations_are_uniform():
