@@ -37,7 +37,9 @@ def test_disk_map_cells_can_be_traced_from_square_to_disk(drawn):
 
     disk_maps("unused.png", quick=True)
     for ax in drawn[0].axes:
-        colours = {tuple(np.round(p.get_facecolor(), 6)) for p in ax.patches}
+        (cells,) = ax.collections
+        assert len(cells.get_paths()) == 64, ax.get_title()
+        colours = {tuple(np.round(c, 6)) for c in cells.get_facecolors()}
         assert len(colours) == 64, ax.get_title()
 
 
@@ -120,11 +122,17 @@ def test_the_gallery_shows_the_strata_each_sampler_guarantees(drawn):
     gallery("unused.png", quick=True)
     titles = [ax.get_title() for ax in drawn[0].axes]
     jittered = drawn[0].axes[titles.index("jittered")]        # the n = 16 panel
-    points = jittered.collections[0].get_offsets()
+    from matplotlib.collections import LineCollection, PathCollection
+
+    (scatter,) = [c for c in jittered.collections if isinstance(c, PathCollection)]
+    points = scatter.get_offsets()
     a, b = samplers.balanced_factors(16, 2)
     cells = {(int(x * a), int(y * b)) for x, y in points}
     assert len(points) == 16 and len(cells) == 16              # one point per stratum
-    assert len(jittered.lines) == (a - 1) + (b - 1)            # and the strata drawn
+    (strata,) = [c for c in jittered.collections if isinstance(c, LineCollection)]
+    segments = [tuple(map(tuple, s)) for s in strata.get_segments()]
+    assert sorted(segments) == sorted([((i / a, 0), (i / a, 1)) for i in range(1, a)]
+                                      + [((0, j / b), (1, j / b)) for j in range(1, b)])
 
 
 def test_nrooks_identity_pairing_puts_samples_on_the_diagonal(drawn):
@@ -171,3 +179,17 @@ def test_adaptive_effort_goes_to_the_edges(drawn):
     edges[:, 1:] |= np.abs(np.diff(depth, axis=1)) > 0.05
     edges[1:, :] |= np.abs(np.diff(depth, axis=0)) > 0.05
     assert splits[edges].mean() > splits[~edges].mean()
+
+
+def test_figures_drawn_on_two_processes_are_the_bytes_drawn_on_one(tmp_path):
+    """make_figures' workers draw whole figures; the figures do not depend on them."""
+    from analysis.figures import make_figures
+
+    only = ["disk-maps", "nrooks-shuffle", "motion-blur"]
+    make_figures(tmp_path / "one", quick=True, only=only, progress=False, workers=1)
+    make_figures(tmp_path / "two", quick=True, only=only, progress=False, workers=2)
+    for name in only:
+        assert (tmp_path / "one" / f"{name}.png").read_bytes() == \
+            (tmp_path / "two" / f"{name}.png").read_bytes(), name
+    assert sorted(p.name for p in (tmp_path / "two").iterdir()) == sorted(
+        [f"{name}.png" for name in only] + ["index.md"])      # no scratch file left

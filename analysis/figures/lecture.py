@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import os
+import shutil
+import tempfile
+from functools import partial
 
 import numpy as np
 
@@ -18,7 +21,7 @@ def gallery_samplers():
 GALLERY_COLUMNS = 7
 
 
-def gallery(path, quick, samplers_shown=None, counts=(16, 256)):
+def gallery(path, quick, workers=None, samplers_shown=None, counts=(16, 256)):
     """One pattern per sampler at each of ``counts``, with the strata its claims
     guarantee (`analysis.figures.strata`)."""
     import samplers
@@ -53,7 +56,7 @@ def gallery(path, quick, samplers_shown=None, counts=(16, 256)):
     save(fig, path)
 
 
-def spectra(path, quick):
+def spectra(path, quick, workers=None):
     from matplotlib.colors import LogNorm
 
     from ..spectrum import mean_periodogram, radial_average
@@ -83,7 +86,7 @@ def spectra(path, quick):
     save(fig, path)
 
 
-def nrooks_shuffle(path, quick):
+def nrooks_shuffle(path, quick, workers=None):
     import samplers
 
     plt = pyplot()
@@ -100,7 +103,7 @@ def nrooks_shuffle(path, quick):
     save(fig, path)
 
 
-def disk_maps(path, quick):
+def disk_maps(path, quick, workers=None):
     from samplers import concentric_map, polar_map
 
     plt = pyplot()
@@ -108,16 +111,20 @@ def disk_maps(path, quick):
     k = 8
     t = np.linspace(0, 1, 60)
     # one colour per cell, traceable from square to disk: hue by column, lightness by row
+    from matplotlib.collections import PolyCollection
     from matplotlib.colors import hsv_to_rgb
     colours = [hsv_to_rgb((i / k, 0.85, 0.35 + 0.65 * j / (k - 1))) for i in range(k) for j in range(k)]
     for ax, (name, fn) in zip(axes, (("square", lambda u: u), ("polar", polar_map),
                                      ("concentric", concentric_map))):
+        cells = []
         for i in range(k):
             for j in range(k):
                 edge = np.concatenate([np.stack([i + t, j + 0 * t], 1), np.stack([i + 1 + 0 * t, j + t], 1),
                                        np.stack([i + 1 - t, j + 1 + 0 * t], 1), np.stack([i + 0 * t, j + 1 - t], 1)]) / k
-                xy = fn(np.clip(edge, 0, 1 - 1e-12))
-                ax.fill(xy[:, 0], xy[:, 1], color=colours[i * k + j], lw=0.3, ec="k")
+                cells.append(fn(np.clip(edge, 0, 1 - 1e-12)))
+        # one collection for the 64 cells: a fill per cell cost seconds in layout and drawing
+        ax.add_collection(PolyCollection(cells, facecolors=colours, edgecolors="k", linewidths=0.3))
+        ax.autoscale_view()
         ax.set(aspect="equal", title=name, xticks=[], yticks=[])
         ax.grid(False)
     fig.suptitle("An 8 x 8 grid of strata carried to the lens (hue: column, lightness: row): "
@@ -142,7 +149,7 @@ def _images(path, panels, title, cmap="gray"):
     save(fig, path)
 
 
-def pinhole_vs_lens(path, quick):
+def pinhole_vs_lens(path, quick, workers=None):
     from raytrace import reference
     from raytrace.scene import variant as _scene
 
@@ -153,29 +160,29 @@ def pinhole_vs_lens(path, quick):
             "The rectangle world, exact references: only the near rectangle stays sharp")
 
 
-def correlation_artefact(path, quick):
+def correlation_artefact(path, quick, workers=None):
     from raytrace import reference, render
     from raytrace.scene import variant as _scene
 
     scene = _scene("rect-defocus")
     ref = reference(scene).image
     spp = 16 if quick else 64
-    ident = render(scene, "jittered", spp, strategy="identity", rng=1)
-    shuf = render(scene, "jittered", spp, strategy="shuffled", rng=1)
+    ident = render(scene, "jittered", spp, strategy="identity", rng=1, workers=workers)
+    shuf = render(scene, "jittered", spp, strategy="shuffled", rng=1, workers=workers)
     _images(path, [("identity pairing", ident, False), ("error", ident - ref, True),
                    ("shuffled pairing", shuf, False), ("error", shuf - ref, True)],
             f"Jittered pixel and lens patterns, {spp} spp: paired in index order the defocus "
             "blur is sampled along one diagonal and the error is structured")
 
 
-def motion_blur(path, quick):
+def motion_blur(path, quick, workers=None):
     from raytrace import reference, render
     from raytrace.scene import variant as _scene
 
     scene = _scene("motion")
     ref = reference(scene).image
-    uni = render(scene, "uniform", 4, rng=2)
-    jit = render(scene, "jittered", 4, rng=2)
+    uni = render(scene, "uniform", 4, rng=2, workers=workers)
+    jit = render(scene, "jittered", 4, rng=2, workers=workers)
     rmse_uni, rmse_jit = (float(np.sqrt(np.mean((image - ref) ** 2))) for image in (uni, jit))
     _images(path, [("exact", ref, False),
                    (f"uniform time, 4 spp: error, RMSE {rmse_uni:.3f}", uni - ref, True),
@@ -184,7 +191,7 @@ def motion_blur(path, quick):
             f"cuts the RMSE {rmse_uni / rmse_jit:.1f}x against uniform time")
 
 
-def error_table_figure(path, quick):
+def error_table_figure(path, quick, workers=None):
     from ..table import error_table
 
     plt = pyplot()
@@ -193,7 +200,7 @@ def error_table_figure(path, quick):
     fig, ax = plt.subplots(figsize=(10, 4.8), layout="constrained")
     width = 0.38
     for offset, scene in ((-width / 2, "checker-front"), (width / 2, "checker-tilted")):
-        result = error_table(scene, names, [16], trials, seed=0)
+        result = error_table(scene, names, [16], trials, seed=0, workers=workers)
         rows = {r["sampler"]: r for r in result["rows"]}
         base = rows["uniform"]["rmse"]
         ax.bar(np.arange(len(names)) + offset, [rows[n]["rmse"] / base for n in names], width,
@@ -205,7 +212,7 @@ def error_table_figure(path, quick):
     save(fig, path)
 
 
-def convergence_figure(path, quick):
+def convergence_figure(path, quick, workers=None):
     from ..convergence import convergence
     from .plots import convergence_figure as draw
 
@@ -215,26 +222,28 @@ def convergence_figure(path, quick):
     draw(result, path)
 
 
-def pareto(path, quick):
+def pareto(path, quick, workers=None):
     from .plots import pareto_figure
     from ..table import error_table
 
     result = error_table("checker-front", ["uniform", "jittered", "multijitter", "sobol"],
-                         [1, 4, 16] if quick else [1, 4, 16, 64, 256], 4 if quick else 16, seed=0)
+                         [1, 4, 16] if quick else [1, 4, 16, 64, 256], 4 if quick else 16, seed=0,
+                         workers=workers)
     pareto_figure(result, path)
 
 
-def variance(path, quick):
+def variance(path, quick, workers=None):
     from .plots import variance_figure
     from ..variance import adaptive_blur, variance_map
 
-    mean, var = variance_map("rect-defocus", "jittered", 16, 8 if quick else 32, rng=0)
+    mean, var = variance_map("rect-defocus", "jittered", 16, 8 if quick else 32, rng=0,
+                             workers=workers)
     variance_figure(mean, var, adaptive_blur(mean, var),
                     "rect-defocus, jittered 16 spp: the variance is 0 on flat regions and sits on "
                     "the edges; the adaptive blur changes only the high-variance pixels", path)
 
 
-def adaptive(path, quick):
+def adaptive(path, quick, workers=None):
     from raytrace.adaptive import four_corners, variance_adaptive
 
     plt = pyplot()
@@ -256,7 +265,7 @@ def adaptive(path, quick):
     save(fig, path)
 
 
-def explain_spectra(path, quick):
+def explain_spectra(path, quick, workers=None):
     from ..explain import explain
     from .plots import explain_figure
 
@@ -265,6 +274,8 @@ def explain_spectra(path, quick):
     explain_figure(result, path, seed=0)
 
 
+#: name: (function(path, quick, workers=None), what it shows); ``workers`` bounds the
+#: processes or threads a figure's own work may use
 FIGURES = {
     "gallery": (gallery, "one pattern per sampler at n = 16 and 256, strata drawn"),
     "spectra": (spectra, "mean periodograms and radial averages"),
@@ -318,15 +329,27 @@ def _command(name, out_dir, quick, format, gallery):
     return f"samplab figures -o {out_dir} --only {name}{flags}"
 
 
+def _draw(job, workers):
+    """Draw one figure: ``(name, path)``."""
+    name, path, quick, gallery_options = job
+    options = gallery_options if name == "gallery" else {}
+    FIGURES[name][0](path, quick, workers=workers, **options)
+    return name, path
+
+
 def make_figures(out_dir, *, quick=False, only=None, progress=None, format="png", samplers=None,
-                 counts=None):
+                 counts=None, workers=None):
     """Write the chosen figures as ``out_dir/NAME.FORMAT`` (png, svg or pdf) and an index
     ``out_dir/index.md`` naming the command that reproduces each; ``samplers`` and
     ``counts`` choose the gallery's columns and point counts (default: every per-pixel
-    sampler at 16 and 256 points)."""
+    sampler at 16 and 256 points). ``workers`` processes draw whole figures at once
+    (default: one per core); the figures do not depend on it."""
+    from samplers import check_int
+
     from .style import FIGURE_FORMATS
 
     from .._io import atomic_open
+    from .._pool import process_pool
     from .._progress import progress_bar
 
     if format not in FIGURE_FORMATS:
@@ -339,15 +362,28 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None, format="png"
         raise ValueError(f"-o {out_dir!r} is a file; give a folder for the figures")
     if not os.path.isdir(out_dir):
         os.makedirs(out_dir)
+    gallery_options = {"samplers_shown": samplers, "counts": tuple(counts or (16, 256))}
+    paths = {name: os.path.join(out_dir, f"{name}.{format}") for name in names}
+    workers = min(os.cpu_count() or 1, len(names)) if workers is None else check_int(workers, "workers")
     bar = progress_bar(len(names), progress, label="samplab figures")
     try:
-        for name in names:
-            path = os.path.join(out_dir, f"{name}.{format}")
-            if name == "gallery":
-                gallery(path, quick, samplers, tuple(counts or (16, 256)))
-            else:
-                FIGURES[name][0](path, quick)
-            bar.update()
+        if workers == 1:
+            for name in names:
+                _draw((name, paths[name], quick, gallery_options), None)
+                bar.update()
+        else:
+            # whole figures on separate processes (mostly matplotlib time, which figures do
+            # not share), each figure's own work on one core. Workers draw into a scratch
+            # folder and this process writes the outputs, so an interrupted run (workers
+            # terminated mid-figure) leaves nothing half-written and names what it wrote
+            with tempfile.TemporaryDirectory(prefix="samplab-figures-") as scratch:
+                jobs = [(name, os.path.join(scratch, os.path.basename(paths[name])), quick,
+                         gallery_options) for name in names]
+                with process_pool(workers) as pool:
+                    for name, drawn in pool.imap_unordered(partial(_draw, workers=1), jobs):
+                        with open(drawn, "rb") as source, atomic_open(paths[name], "wb") as target:
+                            shutil.copyfileobj(source, target)
+                        bar.update()
     finally:
         bar.close()
     shown = {"--samplers": ",".join(samplers or ()), "--n": ",".join(map(str, counts or ()))}

@@ -27,15 +27,24 @@ class Strata:
     claim: str = ""           # the claim it comes from, for titles
 
     def draw(self, ax, n, color="tab:blue"):
-        if self.latin and n <= 64:
-            for t in np.arange(1, n) / n:
-                ax.axvline(t, color="0.8", lw=0.4)
-                ax.axhline(t, color="0.8", lw=0.4)
-        for x in np.arange(1, self.columns) / self.columns:
-            ax.axvline(x, color=color, lw=0.8)
-        for y in np.arange(1, self.rows) / self.rows:
-            ax.axhline(y, color=color, lw=0.8)
+        # one LineCollection per kind of line: an artist per line made the gallery slow
+        from matplotlib.collections import LineCollection
 
+        def lines(cuts):
+            cuts = np.asarray(cuts, float)
+            vertical = [((t, 0.0), (t, 1.0)) for t in cuts]
+            horizontal = [((0.0, t), (1.0, t)) for t in cuts]
+            return vertical, horizontal
+
+        if self.latin and n <= 64:
+            vertical, horizontal = lines(np.arange(1, n) / n)
+            ax.add_collection(LineCollection(vertical + horizontal, colors="0.8", lw=0.4),
+                              autolim=False)
+        vertical, _ = lines(np.arange(1, self.columns) / self.columns)
+        _, horizontal = lines(np.arange(1, self.rows) / self.rows)
+        if vertical or horizontal:
+            ax.add_collection(LineCollection(vertical + horizontal, colors=color, lw=0.8),
+                              autolim=False)
 
 def guaranteed_strata(name, n, dims=(0, 1), dim=None):
     """The `Strata` that sampler ``name``'s claims guarantee for ``n`` points, projected on

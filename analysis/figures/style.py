@@ -55,7 +55,10 @@ def save(fig, path):
         with atomic_open(path, "wb") as handle:
             # a fixed date keeps the same figure the same bytes (SVG and PDF write one)
             metadata = {"Date": None} if fmt in ("svg", "pdf") else None
-            fig.savefig(handle, format=fmt, bbox_inches="tight", metadata=metadata)
+            # constrained layout already fits the figure; "tight" on top of it draws the
+            # figure twice (half of a gallery's time), so it is kept for figures without one
+            tight = "tight" if fig.get_layout_engine() is None else None
+            fig.savefig(handle, format=fmt, bbox_inches=tight, metadata=metadata)
     finally:
         import matplotlib.pyplot as plt
         plt.close(fig)
