@@ -13,6 +13,8 @@ sampler by name.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from samplers import info, random_orders
@@ -25,14 +27,24 @@ ENGINES = ("auto", "numpy", "numba")
 # ~75 ns a ray faster, so a fresh `samplab render` breaks even near 7 M rays
 # (benchmarks/render.py measures both, Intel Xeon, 2 cores: 2^22 rays 0.59 s numpy
 # against 0.87 s numba, 2^23 1.01 against 1.03). Once loaded, the kernels are 2-5x
-# faster from 4096 rays on, and 'auto' uses them for every analytic render.
+# faster from 4096 rays on, and 'auto' uses them for every analytic render. The rays
+# counted are the process's, summed over its renders (`choose_engine`).
 NUMBA_MIN_RAYS = 1 << 23
 # columns of the kernels' five sample rows used by each group: pixel, lens, time
 _COLUMNS = {"pixel": (0, 1), "lens": (2, 3), "time": (4,)}
 
 
+# rays this process has rendered with engine='auto' on numpy, analytic worlds only: once
+# they and the next render's pass NUMBA_MIN_RAYS, loading the kernels has paid for itself
+_numpy_rays = [0]
+
+
 def choose_engine(engine, world, rays):
-    """'numpy' or 'numba' for a render of ``rays`` rays of ``world`` (camera space)."""
+    """'numpy' or 'numba' for a render of ``rays`` rays of ``world`` (camera space).
+
+    'auto' counts the rays this process has already traced on numpy: a loop of small
+    renders moves to the compiled kernels once their sum (not one render's) reaches
+    NUMBA_MIN_RAYS, as one large render does."""
     if engine not in ENGINES:
         raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
     if world.kind == "mesh":
@@ -40,7 +52,8 @@ def choose_engine(engine, world, rays):
             raise ValueError("engine='numba' traces the analytic worlds only; a mesh world uses numpy")
         return "numpy"
     if engine == "auto":
-        if rays < NUMBA_MIN_RAYS and not kernels_loaded():
+        if _numpy_rays[0] + rays < NUMBA_MIN_RAYS and not kernels_loaded():
+            _numpy_rays[0] += rays
             return "numpy"
         from . import _kernels
         return "numba" if _kernels.available() else "numpy"
@@ -110,8 +123,48 @@ def _owen_columns(groups, parts, spp, count):
     return digits, seeds
 
 
-def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None):
-    """A function (pixels, generator) -> pixel means through the compiled kernels."""
+@dataclass(frozen=True)
+class StreamPlan:
+    """How a render draws a stream-capable sampler (`raytrace.streams`): the kernel's
+    strata tables, the columns the scene uses, and which groups padding permutes."""
+    tables: tuple
+    columns: tuple
+    permute: tuple          # (lens, time)
+    lens: bool
+    time: bool
+
+
+def stream_plan(sampler, strategy, groups, spp):
+    """The `StreamPlan` of a render whose every group has a 'strata' form (uniform,
+    jittered; any sampler registered with that layout), else None."""
+    forms = compiled_forms(sampler, strategy, groups)
+    if forms is None or any(form.layout != "strata" for form in forms):
+        return None
+    names = group_names(groups)
+    columns = tuple(c for name in names for c in _COLUMNS[name])
+    has_lens, has_time = "lens" in names, names[-1] == "time"
+    if strategy == "joint":
+        form = forms[0]
+        grid = form.grid(spp, sum(groups)) if form.grid is not None else None
+        cells, counts = np.zeros((5, spp)), np.ones(5)
+        if grid is not None:
+            for column, cell, size in zip(columns, np.unravel_index(np.arange(spp), grid), grid):
+                cells[column], counts[column] = cell, size
+        scales = np.array([1.0 / c if (int(c) & (int(c) - 1)) == 0 else 0.0 for c in counts])
+        return StreamPlan((grid is not None, cells, counts, scales), columns, (False, False),
+                          has_lens, has_time)
+    grids = {name: form.grid(spp, dim) if form.grid is not None else None
+             for name, form, dim in zip(names, forms, groups)}
+    shuffled = strategy == "shuffled"
+    permute = (has_lens and shuffled and forms[1].permuted,
+               has_time and shuffled and forms[-1].permuted)
+    return StreamPlan(strata_tables(grids, spp), columns, permute, has_lens, has_time)
+
+
+def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None, plan=None,
+                  key=0):
+    """A function (pixels, generator) -> pixel means through the compiled kernels; with
+    a `StreamPlan`, (pixels, None) -> pixel means drawn from the streams of ``key``."""
     from . import _kernels
 
     cam = _kernels.camera_parameters(camera)
@@ -123,6 +176,11 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
     time_index = sum(groups) - 1 if groups[-1] == 1 else -1
     t_open, t_close = scene.camera.shutter
     scene_args = (camera.columns, cam, kind, params, rects, world.background, t_open, t_close)
+    if plan is not None:
+        def trace(pixels, gen=None):
+            return _kernels.pixel_means_streams(key, plan.tables, plan.permute, plan.lens,
+                                                plan.time, pixels, *scene_args, spp)
+        return trace
     forms = compiled_forms(sampler, strategy, groups)
     if forms is None:
         def trace(pixels, gen):

@@ -20,7 +20,10 @@ import numpy as np
 from samplers.kernels import jit as _jit
 
 from .worlds import DEPTH_TIE
-from samplers.kernels import available, owen_coordinate as _owen, stratum_coordinate as _stratum
+from samplers.kernels import available
+
+from ._fill import fill_owen as _fill_owen, fill_samples as _fill_samples
+from ._fill import fill_strata as _fill_strata, fill_streams as _fill_streams
 
 APERTURES = {"pinhole": 0, "square": 1, "concentric": 2, "polar": 3}
 _KEEP = 1.0 - DEPTH_TIE          # worlds.shade_rectangles' tie rule
@@ -248,71 +251,14 @@ def _reduce_block(scratch, first, count, spp, out):
         out[first + q] = pairwise_sum(values, q * spp, spp) / spp
 
 
-SOURCE_SAMPLES, SOURCE_STRATA, SOURCE_OWEN = 0, 1, 2
-
-
-@_jit
-def _fill_samples(first, block, spp, scratch, samples, time_index, lens, has_time, t_open, t_close):
-    """Samples drawn by numpy, (P, spp, d), into the scratch rows 0-4."""
-    for q in range(block):
-        for j in range(spp):
-            k = q * spp + j
-            p = first + q
-            scratch[0, k] = samples[p, j, 0]
-            scratch[1, k] = samples[p, j, 1]
-            if lens:
-                scratch[2, k] = samples[p, j, 2]
-                scratch[3, k] = samples[p, j, 3]
-            scratch[4, k] = t_open + samples[p, j, time_index] * (t_close - t_open) if has_time else t_open
-
-
-@_jit
-def _fill_strata(first, block, spp, scratch, uniforms_pixel, uniforms_lens, uniforms_time,
-                 lens_order, time_order, jittered, cells, counts, scales, lens, has_time,
-                 t_open, t_close):
-    """Uniform or jittered groups rebuilt from their uniforms, paired by the orders."""
-    for q in range(block):
-        for j in range(spp):
-            k = q * spp + j
-            p = first + q
-            scratch[0, k] = _stratum(uniforms_pixel[p, j, 0], cells[0, j], counts[0], scales[0], jittered)
-            scratch[1, k] = _stratum(uniforms_pixel[p, j, 1], cells[1, j], counts[1], scales[1], jittered)
-            if lens:
-                i = lens_order[p, j]
-                scratch[2, k] = _stratum(uniforms_lens[p, i, 0], cells[2, i], counts[2], scales[2], jittered)
-                scratch[3, k] = _stratum(uniforms_lens[p, i, 1], cells[3, i], counts[3], scales[3], jittered)
-            scratch[4, k] = t_open
-            if has_time:
-                i = time_order[p, j]
-                u = _stratum(uniforms_time[p, i, 0], cells[4, i], counts[4], scales[4], jittered)
-                scratch[4, k] = t_open + u * (t_close - t_open)
-
-
-@_jit
-def _fill_owen(first, block, spp, scratch, digits, seeds, lens_order, time_order, lens,
-               has_time, t_open, t_close):
-    """Owen-scrambled Sobol samples from their digits and seeds, paired by the orders."""
-    for q in range(block):
-        for j in range(spp):
-            k = q * spp + j
-            p = first + q
-            scratch[0, k] = _owen(digits[j, 0], seeds[p, 0])
-            scratch[1, k] = _owen(digits[j, 1], seeds[p, 1])
-            if lens:
-                i = lens_order[p, j]
-                scratch[2, k] = _owen(digits[i, 2], seeds[p, 2])
-                scratch[3, k] = _owen(digits[i, 3], seeds[p, 3])
-            scratch[4, k] = t_open
-            if has_time:
-                i = time_order[p, j]
-                scratch[4, k] = t_open + _owen(digits[i, 4], seeds[p, 4]) * (t_close - t_open)
+SOURCE_SAMPLES, SOURCE_STRATA, SOURCE_OWEN, SOURCE_STREAMS = 0, 1, 2, 3
 
 
 @_jit
 def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, uniforms_lens,
                  uniforms_time, lens_order, time_order, jittered, cells, counts, scales, digits,
                  seeds, lens, has_time, pixels, columns, cam, kind, world, rects, background,
-                 t_open, t_close, out):
+                 t_open, t_close, key0, key1, permute_lens, permute_time, out):
     """Mean value of each of ``count`` pixels' ``spp`` samples into ``out``, traced in
     blocks of about BLOCK_SAMPLES samples. ``source`` says where samples come from:
     drawn by numpy (``samples``), rebuilt from the uniforms of uniform or jittered
@@ -322,6 +268,9 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
     per_block = max(1, BLOCK_SAMPLES // spp)
     scratch = np.zeros((_ROWS, per_block * spp))
     timed = has_time or t_open != 0.0
+    # one pixel's padding orders (and, past spp, its Fisher-Yates draws) and time uniforms
+    stream_lens, stream_time = np.zeros(2 * spp, dtype=np.int64), np.zeros(2 * spp, dtype=np.int64)
+    stream_u = np.zeros(spp)
     for first in range(0, count, per_block):
         block = min(per_block, count - first)
         if source == SOURCE_SAMPLES:
@@ -331,9 +280,13 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
             _fill_strata(first, block, spp, scratch, uniforms_pixel, uniforms_lens, uniforms_time,
                          lens_order, time_order, jittered, cells, counts, scales, lens, has_time,
                          t_open, t_close)
-        else:
+        elif source == SOURCE_OWEN:
             _fill_owen(first, block, spp, scratch, digits, seeds, lens_order, time_order, lens,
                        has_time, t_open, t_close)
+        else:
+            _fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
+                          scales, lens, has_time, permute_lens, permute_time, stream_lens,
+                          stream_time, stream_u, t_open, t_close)
         for q in range(block):
             col = float(pixels[first + q] % columns)
             row = float(pixels[first + q] // columns)
@@ -347,14 +300,15 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
 def _run(source, count, spp, pixels, columns, cam, kind, world, rects, background, t_open,
          t_close, lens, has_time, samples=None, time_index=-1, uniforms=(None, None, None),
          orders=(None, None), jittered=False, cells=None, counts=None, scales=None,
-         digits=None, seeds=None):
+         digits=None, seeds=None, key=0, permute=(False, False)):
     """Call `_pixel_means` with placeholders for the inputs ``source`` does not use."""
     if not available():
         raise ImportError("engine='numba' needs numba (pip install numba)")
     no3, no2i = np.zeros((1, 1, 1)), np.zeros((1, 1), dtype=np.int64)
     no2, no1 = np.zeros((1, 1)), np.zeros(1)
     no2u = np.zeros((1, 1), dtype=np.uint64)
-    identity = np.tile(np.arange(spp), (count, 1)) if any(o is None for o in orders) else no2i
+    needs_identity = source != SOURCE_STREAMS and any(o is None for o in orders)
+    identity = np.tile(np.arange(spp), (count, 1)) if needs_identity else no2i
     out = np.empty(count)
     _pixel_means(source, count, spp, no3 if samples is None else np.ascontiguousarray(samples),
                  int(time_index), *(no3 if u is None else u for u in uniforms),
@@ -362,7 +316,9 @@ def _run(source, count, spp, pixels, columns, cam, kind, world, rects, backgroun
                  no2 if cells is None else cells, no1 if counts is None else counts,
                  no1 if scales is None else scales, no2u if digits is None else digits,
                  no2u if seeds is None else seeds, bool(lens), bool(has_time), pixels, columns,
-                 cam, kind, world, rects, float(background), float(t_open), float(t_close), out)
+                 cam, kind, world, rects, float(background), float(t_open), float(t_close),
+                 np.uint64(key & 0xFFFFFFFF), np.uint64(key >> 32), bool(permute[0]),
+                 bool(permute[1]), out)
     return out
 
 
@@ -396,3 +352,14 @@ def pixel_means_owen(draws, pixels, columns, cam, kind, world, rects, background
     return _run(SOURCE_OWEN, seeds.shape[0], digits.shape[0], pixels, columns, cam, kind, world,
                 rects, background, t_open, t_close, lens=lens, has_time=has_time,
                 orders=(lens_order, time_order), digits=digits, seeds=seeds)
+
+
+def pixel_means_streams(key, tables, permute, lens, has_time, pixels, columns, cam, kind, world,
+                        rects, background, t_open, t_close, spp):
+    """Pixel means of uniform or jittered groups drawn from the render's Philox streams
+    (`raytrace.streams`) inside the kernel; ``permute`` (lens, time) says which groups
+    padding reorders."""
+    jittered, cells, counts, scales = tables
+    return _run(SOURCE_STREAMS, len(pixels), spp, pixels, columns, cam, kind, world, rects,
+                background, t_open, t_close, lens=lens, has_time=has_time, jittered=jittered,
+                cells=cells, counts=counts, scales=scales, key=key, permute=permute)

@@ -9,7 +9,7 @@ import numpy as np
 
 from samplers import as_generator, check_int, check_memory, get, info
 
-from ._compiled import NUMBA_MIN_RAYS, choose_engine, kernel_tracer, kernels_loaded
+from ._compiled import NUMBA_MIN_RAYS, choose_engine, kernel_tracer, kernels_loaded, stream_plan
 from .camera import ThinLensCamera
 from .samples import camera_samples, check_screen_strategy, is_screen, sample_groups
 from .worlds import shade, world_in_camera
@@ -32,17 +32,20 @@ def render_memory(scene, spp, workers=1, chunk_rays=CHUNK_RAYS):
     return 8 * columns * rows + workers * in_flight * RAY_BYTES
 
 
-def trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, gen, screen_seed=None):
+def trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, gen, screen_seed=None,
+                 samples=None):
     """Values of ``spp`` camera samples in each of ``pixels`` (flat indices): (P, spp).
 
     ``world`` is the scene's world brought into camera space (`world_in_camera`), or
-    a mesh world, which is traced in world space.
+    a mesh world, which is traced in world space. ``samples`` (P, spp, d), when given,
+    are traced instead of drawing the sampler's from ``gen``.
     """
     groups = sample_groups(scene)
     has_lens, has_time = len(groups) > 1 and groups[1] == 2, groups[-1] == 1
     t_open, t_close = scene.camera.shutter
     columns = camera.columns
-    s = camera_samples(scene, sampler, spp, strategy, gen, len(pixels), pixels, screen_seed)
+    s = samples if samples is not None else camera_samples(
+        scene, sampler, spp, strategy, gen, len(pixels), pixels, screen_seed)
     raster_x = (s[..., 0] + (pixels % columns)[:, None]).ravel()
     raster_y = (s[..., 1] + (pixels // columns)[:, None]).ravel()
     lens = s[..., 2:4].reshape(-1, 2) if has_lens else None
@@ -74,7 +77,7 @@ def check_render_args(sampler, spp, strategy):
 
 
 def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, world=None,
-           chunk_rays=CHUNK_RAYS, workers=None, engine="auto"):
+           chunk_rays=CHUNK_RAYS, workers=None, engine="auto", region=None):
     """Render ``scene`` with ``spp`` samples per pixel, a fresh pattern per pixel.
 
     Parameters
@@ -91,82 +94,124 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         once (grid4d, nrooks, sobol); 'identity': the groups paired in index order,
         which correlates pixel and lens (the lecture's artefact).
     rng : {None, int, SeedSequence, Generator}, optional
-        Source of randomness, normalised with `numpy.random.default_rng`.
+        Source of randomness, normalised with `numpy.random.default_rng`; the render
+        draws its one 64-bit key from it (`raytrace.streams`).
     world : object, optional
         A world replacing the scene's (for example a `MeshWorld`).
     chunk_rays : int, optional
         Rays per chunk; memory stays bounded for any resolution and spp (a chunk's
         arrays take a few MB; at most ``workers`` chunks are alive at once).
     workers : int, optional
-        Threads rendering chunks (default: the machine's cores). The image is the
-        same for any number.
+        Threads rendering chunks (default: the machine's cores).
     engine : {'auto', 'numpy', 'numba'}, optional
         'numpy' traces with array operations (the reference implementation); 'numba'
         with compiled kernels that repeat its arithmetic (same image to 1e-12, tested;
         2-5x the rays per second, `benchmarks/render.py`); 'auto' picks numba for
         analytic worlds once this process has loaded the kernels, or from 2**23 rays
-        on (where their ~0.55 s load pays for itself). Both see the same camera samples: the
-        kernels rebuild the samples of every sampler registered with a
-        `samplers.CompiledForm` from its own draws, and trace any other sampler's numpy
-        samples.
+        on (where their ~0.55 s load pays for itself). Both see the same camera
+        samples: uniform and jittered are drawn from the render's Philox streams inside
+        the kernel as in numpy; the kernels rebuild the samples of every other sampler
+        registered with a `samplers.CompiledForm` from its own draws, and trace any
+        other sampler's numpy samples.
+    region : (x0, y0, x1, y1), optional
+        Render only the window of columns x0 .. x1 - 1 and rows y0 .. y1 - 1; its
+        pixels are those of the whole render, bit for bit.
 
     Returns
     -------
     ndarray, shape (rows, columns), float64
-        Mean value per pixel (box filter over pixel x aperture x shutter).
+        Mean value per pixel (box filter over pixel x aperture x shutter); with
+        ``region``, shape (y1 - y0, x1 - x0).
 
     Notes
     -----
     Only the dimensions the scene uses are drawn (`sample_groups`): a pinhole scene
     draws 2D pixel samples, a lens adds 2, a moving world with an open shutter adds
-    time. Every chunk draws from its own seed, taken from ``rng`` up front, so the
-    same seed and chunk size give the same image with any number of workers.
+    time. Every random number is a function of the render's key and the pixel (or the
+    pixel's tile, for samplers drawn by numpy; `raytrace.streams`), so the same seed
+    gives the same image for any chunk size, number of workers, engine and window.
     """
     from .scene import load_scene
+    from .streams import render_key, stream_samples, tile_generator, tile_pixels
 
     scene = load_scene(scene)
     spp = check_render_args(sampler, spp, strategy)
     chunk_rays = check_int(chunk_rays, "chunk_rays")
     workers = os.cpu_count() or 1 if workers is None else check_int(workers, "workers")
+    camera = ThinLensCamera(scene.camera)
+    columns, rows = camera.columns, camera.rows
+    window = _check_region(region, columns, rows)
     check_memory(render_memory(scene, spp, workers, chunk_rays),
                  f"a render at spp = {spp} ({workers} chunks of at least {spp} rays in flight)")
     gen = as_generator(rng)
     # a screen sampler draws every chunk from the image's one seed
     screen_seed = int(gen.integers(0, 2**63)) if is_screen(sampler) else None
-    camera = ThinLensCamera(scene.camera)
+    key = render_key(gen)
     world = world_in_camera(scene.world if world is None else world, camera)
-    columns, rows = camera.columns, camera.rows
     total = columns * rows
+    x0, y0, x1, y1 = window
+    wanted = (np.arange(y0, y1)[:, None] * columns + np.arange(x0, x1)[None, :]).ravel()
+    groups = sample_groups(scene)
+    plan = None if callable(sampler) else stream_plan(sampler, strategy, groups, spp)
     kernel = None
-    if choose_engine(engine, world, total * spp) == "numba":
-        kernel = kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed)
+    if choose_engine(engine, world, len(wanted) * spp) == "numba":
+        kernel = kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed, plan, key)
     image = np.empty(total)
-    per_chunk = max(1, chunk_rays // spp)
-    starts = range(0, total, per_chunk)
-    # One seed per chunk, drawn up front: the image does not depend on which thread
-    # renders which chunk, nor on how many threads there are.
-    seeds = gen.integers(0, 2**63, size=len(starts))
+    if plan is not None:
+        # per-pixel streams: any pixels in any chunks
+        per_chunk = max(1, chunk_rays // spp)
+        jobs = [wanted[i:i + per_chunk] for i in range(0, len(wanted), per_chunk)]
+    else:
+        # numpy-drawn samplers: whole tiles (each its own Generator), chunks of tiles
+        tile = tile_pixels(spp)
+        tiles = np.unique(wanted // tile)
+        per_chunk = max(1, chunk_rays // (spp * tile))
+        jobs = [tiles[i:i + per_chunk] for i in range(0, len(tiles), per_chunk)]
 
     def render_chunk(job):
-        start, seed = job
-        pixels = np.arange(start, min(start + per_chunk, total))
-        chunk_gen = np.random.default_rng(seed)
-        if kernel is not None:
-            image[pixels] = kernel(pixels, chunk_gen)
+        if plan is not None:
+            pixels = job
+            if kernel is not None:
+                image[pixels] = kernel(pixels)
+                return
+            samples = stream_samples(key, pixels, spp, plan.tables, plan.columns, plan.permute)
+            values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, None,
+                                  samples=samples)
+            image[pixels] = values.mean(axis=1)
             return
-        values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, chunk_gen,
-                              screen_seed)
-        image[pixels] = values.mean(axis=1)
+        for t in job:
+            pixels = np.arange(t * tile, min((t + 1) * tile, total))
+            tile_gen = tile_generator(key, t)
+            if kernel is not None:
+                image[pixels] = kernel(pixels, tile_gen)
+                continue
+            values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, tile_gen,
+                                  screen_seed)
+            image[pixels] = values.mean(axis=1)
 
-    jobs = list(zip(starts, seeds))
     if workers == 1 or len(jobs) == 1:
         for job in jobs:
             render_chunk(job)
     else:
-        # numpy releases the GIL inside its loops, so threads share the cores.
+        # numpy and the kernels release the GIL, so threads share the cores.
         with ThreadPoolExecutor(max_workers=workers) as pool:
             list(pool.map(render_chunk, jobs))
-    return image.reshape(rows, columns)
+    return image.reshape(rows, columns)[y0:y1, x0:x1]
+
+
+def _check_region(region, columns, rows):
+    """(x0, y0, x1, y1) of ``region`` (None: the whole image), checked against the image."""
+    if region is None:
+        return 0, 0, columns, rows
+    try:
+        x0, y0, x1, y1 = (int(v) for v in region)
+        exact = all(int(v) == v for v in region)
+    except (TypeError, ValueError):
+        raise TypeError(f"region must be four integers (x0, y0, x1, y1), got {region!r}") from None
+    if not exact or not (0 <= x0 < x1 <= columns and 0 <= y0 < y1 <= rows):
+        raise ValueError(f"region must be (x0, y0, x1, y1) with 0 <= x0 < x1 <= {columns} and "
+                         f"0 <= y0 < y1 <= {rows} (the image is {columns} x {rows}), got {region!r}")
+    return x0, y0, x1, y1
 
 
 def prefer_compiled(rays):

@@ -6,7 +6,8 @@ command-line names. A registered sampler may carry a `CompiledForm` (its draws a
 the compiled routine that builds points from them; `samplers.kernels` holds the
 built-in ones), which compiled consumers use instead of its name. `check_int`,
 `check_batch` and `as_generator` are the validation every sampler applies, public for
-the other packages' boundaries.
+the other packages' boundaries. `philox4x32` (Philox4x32-10) is the counter-based
+generator a renderer draws its samples from as pure functions of their index.
 """
 
 from ._cmj import cmj
@@ -23,15 +24,16 @@ from ._qmc import halton, sobol
 from ._registry import SamplerInfo, get, info, names, register, unregister
 from ._source import CompiledForm
 from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
+from ._streams import bounded, key_words, philox4x32, word_uniforms
 from ._bluenoise import dithered, void_and_cluster
 from ._zsobol import zsobol, zsobol_joint
 from ._validate import ONE_MINUS, as_generator, available_memory, check_batch, check_int, check_memory
 
 __all__ = [
     "CompiledForm", "DISK_MAPS", "dithered", "void_and_cluster", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
-    "available_memory", "balanced_factors", "check_batch", "check_int", "check_memory", "cmj", "concentric_map", "disk_map",
-    "fair_integers", "get", "grid4d", "halton", "info", "jittered", "modulo_counts",
+    "available_memory", "balanced_factors", "bounded", "check_batch", "check_int", "check_memory", "cmj", "concentric_map", "disk_map",
+    "fair_integers", "get", "grid4d", "halton", "info", "jittered", "key_words", "modulo_counts",
     "multijitter", "naive_map", "names", "nqueens", "nqueens_base",
-    "nested_uniform_scramble", "nrooks", "oa", "oa_jittered", "bose_array", "pmj02", "poisson", "polar_map", "random_orders",
-    "register", "sobol", "sobol_owen", "stratified_groups", "uniform", "unregister", "zsobol", "zsobol_joint",
+    "nested_uniform_scramble", "nrooks", "oa", "oa_jittered", "bose_array", "philox4x32", "pmj02", "poisson", "polar_map", "random_orders",
+    "register", "sobol", "sobol_owen", "stratified_groups", "uniform", "unregister", "word_uniforms", "zsobol", "zsobol_joint",
 ]

@@ -9,7 +9,8 @@ computes from the same draws:
 - `stratum_coordinate`: one coordinate of `uniform` or `jittered` from its uniform;
 - `owen_coordinate`: one coordinate of `sobol_owen` from its Sobol digits and seed;
 - `pmj02_points`: whole `pmj02` patterns from its 53-bit draws;
-- `coded_permutations`: permutations of up to 20 elements from their codes.
+- `coded_permutations`: permutations of up to 20 elements from their codes;
+- `philox4x32_words`: the counter-based generator of `samplers._streams` (Philox4x32-10).
 """
 
 from __future__ import annotations
@@ -179,3 +180,23 @@ def oa_points(levels, offsets, uniforms, array, rank, s, multi):
                     x = (float(coarse) + uniforms[c, i, j]) / s
                 out[c, i, j] = min(x, ONE_MINUS)
     return out
+
+
+_PHILOX_M0, _PHILOX_M1 = np.uint64(0xD2511F53), np.uint64(0xCD9E8D57)
+_PHILOX_W0, _PHILOX_W1 = np.uint64(0x9E3779B9), np.uint64(0xBB67AE85)
+_SHIFT32 = np.uint64(32)
+
+
+@jit(inline=True)
+def philox4x32_words(c0, c1, c2, c3, k0, k1):
+    """Philox4x32-10 of the counter (c0..c3) under the key (k0, k1), all uint64 holding
+    32-bit words: the four output words, as `samplers._streams.philox4x32` computes them."""
+    for round_ in range(10):
+        if round_ > 0:
+            k0 = (k0 + _PHILOX_W0) & _MASK32
+            k1 = (k1 + _PHILOX_W1) & _MASK32
+        p0 = _PHILOX_M0 * c0
+        p1 = _PHILOX_M1 * c2
+        c0, c1, c2, c3 = ((p1 >> _SHIFT32) ^ c1 ^ k0, p1 & _MASK32,
+                          (p0 >> _SHIFT32) ^ c3 ^ k1, p0 & _MASK32)
+    return c0, c1, c2, c3

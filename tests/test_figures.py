@@ -15,7 +15,7 @@ def test_quick_figures_and_index(tmp_path):
     for name in FIGURES:
         assert (tmp_path / f"{name}.png").read_bytes()[:4] == b"\x89PNG", name
     index = (tmp_path / "index.md").read_text()
-    from analysis.figures.lecture import COMMANDS
+    from analysis.figures import COMMANDS
 
     for name in FIGURES:
         expected = f"samplab {name} " if name in COMMANDS else f"--only {name} --quick"

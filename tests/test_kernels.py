@@ -23,7 +23,9 @@ def small(scene):
 @given(x=st.integers(0, 2**32 - 1), seed=st.integers(0, 2**32 - 1))
 def test_kernel_owen_scramble_is_the_numpy_one(x, seed):
     expected = samplers.nested_uniform_scramble(np.array([x], dtype=np.uint32), np.uint32(seed))[0]
-    got = _kernels._owen(np.uint64(x), np.uint64(seed))
+    from samplers.kernels import owen_coordinate
+
+    got = owen_coordinate(np.uint64(x), np.uint64(seed))
     assert got == min(float(expected) / 2**32, np.nextafter(1.0, 0.0))
 
 
@@ -122,8 +124,15 @@ def test_engine_choice(monkeypatch):
 
     world = load_scene("checker-front").world
     monkeypatch.setattr(compiled, "kernels_loaded", lambda: False)
-    assert choose_engine("auto", world, NUMBA_MIN_RAYS - 1) == "numpy"
+    monkeypatch.setattr(compiled, "_numpy_rays", [0])
     assert choose_engine("auto", world, NUMBA_MIN_RAYS) == "numba"
+    assert choose_engine("auto", world, NUMBA_MIN_RAYS - 1) == "numpy"
+    # a process's renders add up: the next one that reaches the threshold is compiled
+    assert choose_engine("auto", world, 1) == "numba"
+    monkeypatch.setattr(compiled, "_numpy_rays", [0])
+    for _ in range(7):
+        assert choose_engine("auto", world, NUMBA_MIN_RAYS // 8) == "numpy"
+    assert choose_engine("auto", world, NUMBA_MIN_RAYS // 8) == "numba"
     monkeypatch.setattr(compiled, "kernels_loaded", lambda: True)
     assert choose_engine("auto", world, 100) == "numba"
     with pytest.raises(ValueError, match="engine must be one of"):

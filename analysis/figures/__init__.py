@@ -3,6 +3,7 @@ charts of one result each (`plots`: periodogram, convergence, pareto, variance),
 the lecture figures with their index (`lecture`, `make_figures`).
 """
 
-from .lecture import FIGURES, make_figures
+from .lecture import FIGURES
+from .make import COMMANDS, make_figures
 
-__all__ = ["FIGURES", "make_figures"]
+__all__ = ["COMMANDS", "FIGURES", "make_figures"]

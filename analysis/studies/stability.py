@@ -235,14 +235,21 @@ def float32_samples(quick):
     def jittered32(n, dim=2, *, rng=None, batch=None):
         return samplers.jittered(n, dim, rng=rng, batch=batch).astype(np.float32)
 
+    def jittered64(n, dim=2, *, rng=None, batch=None):
+        return samplers.jittered(n, dim, rng=rng, batch=batch)
+
+    # both user samplers, so both draw the same numbers from the same tile generators
+    # (the built-in jittered draws from the render's Philox streams instead)
     samplers.register("test-jittered32", jittered32, replace=True)
+    samplers.register("test-jittered64", jittered64, replace=True)
     try:
         _, scene = _scene("checker-front")
         ref = reference(scene).image
-        e64 = np.sqrt(np.mean([(render(scene, "jittered", 16, rng=s) - ref) ** 2 for s in range(6)]))
+        e64 = np.sqrt(np.mean([(render(scene, "test-jittered64", 16, rng=s) - ref) ** 2 for s in range(6)]))
         e32 = np.sqrt(np.mean([(render(scene, "test-jittered32", 16, rng=s) - ref) ** 2 for s in range(6)]))
     finally:
         samplers.unregister("test-jittered32")
+        samplers.unregister("test-jittered64")
     return {"tried": "a user sampler returning float32 (24-bit) samples, checker-front, 16 spp",
             "predicted": "samples widen to float64 in the camera; only 2^-24 quantisation, no "
                          "visible change",

@@ -1,0 +1,98 @@
+"""Counter-based random numbers: Philox4x32-10, a pure function of (counter, key).
+
+A counter-based generator makes the i-th random number a function of i and a key,
+with no state carried from one number to the next, so any number can be computed
+where and when it is needed, in any order, on any core, and a pixel's samples depend
+on nothing but the pixel. Philox4x32-10 (Salmon, Moraes, Dror and Shaw 2011) maps a
+128-bit counter (four 32-bit words) and a 64-bit key (two words) to four 32-bit words
+through ten rounds of two 32 x 32 -> 64-bit multiplications; it passes TestU01's
+BigCrush for every key and counter pattern its authors tried, and is the generator of
+cuRAND, TensorFlow and JAX's "rbg" counterparts. This module is the numpy reference
+(vectorised over any broadcastable arrays); `samplers.kernels.philox4x32_words` is the
+same function for compiled code (bit-equal, tested), and both are pinned to the
+published known-answer vectors of the Random123 distribution.
+
+References
+----------
+.. [1] J. K. Salmon, M. A. Moraes, R. O. Dror, D. E. Shaw, "Parallel random numbers:
+   as easy as 1, 2, 3", Proc. SC'11, 2011, section 4 (Philox) and table 2.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: the round multipliers and the key increments (Weyl sequence) of Philox4x32
+PHILOX_M0, PHILOX_M1 = 0xD2511F53, 0xCD9E8D57
+PHILOX_W0, PHILOX_W1 = 0x9E3779B9, 0xBB67AE85
+PHILOX_ROUNDS = 10
+#: a 32-bit word w as a float64 in [0, 1): w * 2^-32, exact (every such value is a double)
+WORD_SCALE = 2.0 ** -32
+
+_MASK = np.uint64(0xFFFFFFFF)
+_SHIFT = np.uint64(32)
+
+
+def philox4x32(c0, c1, c2, c3, k0, k1):
+    """Philox4x32-10 of the counter (c0, c1, c2, c3) under the key (k0, k1).
+
+    Parameters
+    ----------
+    c0, c1, c2, c3, k0, k1 : int or array_like of int
+        32-bit words (values in [0, 2^32)), broadcast against each other.
+
+    Returns
+    -------
+    tuple of four ndarray, uint64
+        The four output words, each in [0, 2^32).
+
+    Examples
+    --------
+    >>> [hex(int(w)) for w in philox4x32(0, 0, 0, 0, 0, 0)]    # Random123's first KAT
+    ['0x6627e8d5', '0xe169c58d', '0xbc57ac4c', '0x9b00dbd8']
+    """
+    words = [np.asarray(w, dtype=np.uint64) for w in (c0, c1, c2, c3, k0, k1)]
+    for w in words:
+        if np.any(w > _MASK):
+            raise ValueError("philox4x32 takes 32-bit words (values in [0, 2**32))")
+    c0, c1, c2, c3 = (np.array(w) for w in np.broadcast_arrays(*words[:4]))
+    k0, k1 = words[4:]
+    m0, m1 = np.uint64(PHILOX_M0), np.uint64(PHILOX_M1)
+    p0, p1 = np.empty_like(c0), np.empty_like(c0)
+    for round_ in range(PHILOX_ROUNDS):
+        if round_:                       # the key schedule: a Weyl sequence mod 2^32
+            k0 = (k0 + np.uint64(PHILOX_W0)) & _MASK
+            k1 = (k1 + np.uint64(PHILOX_W1)) & _MASK
+        np.multiply(c0, m0, out=p0)      # < 2^64: a 32 x 32-bit product, exact in uint64
+        np.multiply(c2, m1, out=p1)
+        # (c0, c1, c2, c3) <- (hi(p1) ^ c1 ^ k0, lo(p1), hi(p0) ^ c3 ^ k1, lo(p0)),
+        # in place: c0 and c2 are free once the products are taken
+        np.right_shift(p1, _SHIFT, out=c0)
+        c0 ^= c1
+        c0 ^= k0
+        np.right_shift(p0, _SHIFT, out=c2)
+        c2 ^= c3
+        c2 ^= k1
+        np.bitwise_and(p1, _MASK, out=c1)
+        np.bitwise_and(p0, _MASK, out=c3)
+    return c0, c1, c2, c3
+
+
+def key_words(seed):
+    """The Philox key (k0, k1) of a 64-bit ``seed``: its low and high words."""
+    seed = int(seed)
+    if not 0 <= seed < 2 ** 64:
+        raise ValueError(f"seed must be in [0, 2**64), got {seed}")
+    return seed & 0xFFFFFFFF, seed >> 32
+
+
+def word_uniforms(words):
+    """32-bit words as float64 uniforms in [0, 1): ``w * 2^-32`` (exact)."""
+    return np.asarray(words, dtype=np.uint64).astype(np.float64) * WORD_SCALE
+
+
+def bounded(words, bound):
+    """``floor(w * bound / 2^32)``: a word mapped to [0, bound) by one multiplication
+    (Lemire's multiply-shift). Not exactly uniform: a value's probability differs from
+    1 / bound by less than 1 / 2^32 (relative error below bound / 2^32)."""
+    return (np.asarray(words, dtype=np.uint64) * np.asarray(bound, dtype=np.uint64)) >> _SHIFT
