@@ -126,25 +126,36 @@ def _owen_columns(groups, parts, spp, count):
 @dataclass(frozen=True)
 class StreamPlan:
     """How a render draws a stream-capable sampler (`raytrace.streams`): the kernel's
-    strata tables, the columns the scene uses, and which groups padding permutes."""
+    strata tables, the columns the scene uses, which groups padding permutes, and which
+    are multi-jittered patterns."""
     tables: tuple
     columns: tuple
     permute: tuple          # (lens, time)
     lens: bool
     time: bool
+    patterns: tuple = (False, False)        # (pixel, lens) multi-jittered
+
+
+def _streamed(form):
+    return form.layout == "strata" or form.stream == "multijitter"
 
 
 def stream_plan(sampler, strategy, groups, spp):
-    """The `StreamPlan` of a render whose every group has a 'strata' form (uniform,
-    jittered; any sampler registered with that layout), else None."""
+    """The `StreamPlan` of a render whose every group's form is drawn from streams
+    ('strata' layouts: uniform, jittered; the 'multijitter' stream), else None."""
     forms = compiled_forms(sampler, strategy, groups)
-    if forms is None or any(form.layout != "strata" for form in forms):
+    if forms is None or not all(_streamed(form) for form in forms):
         return None
     names = group_names(groups)
     columns = tuple(c for name in names for c in _COLUMNS[name])
     has_lens, has_time = "lens" in names, names[-1] == "time"
     if strategy == "joint":
         form = forms[0]
+        if form.stream == "multijitter":
+            if sum(groups) != 2:
+                return None
+            return StreamPlan(strata_tables({}, spp), columns, (False, False), False, False,
+                              (True, False))
         grid = form.grid(spp, sum(groups)) if form.grid is not None else None
         cells, counts = np.zeros((5, spp)), np.ones(5)
         if grid is not None:
@@ -153,12 +164,13 @@ def stream_plan(sampler, strategy, groups, spp):
         scales = np.array([1.0 / c if (int(c) & (int(c) - 1)) == 0 else 0.0 for c in counts])
         return StreamPlan((grid is not None, cells, counts, scales), columns, (False, False),
                           has_lens, has_time)
-    grids = {name: form.grid(spp, dim) if form.grid is not None else None
+    grids = {name: form.grid(spp, dim) if form.layout == "strata" and form.grid is not None else None
              for name, form, dim in zip(names, forms, groups)}
     shuffled = strategy == "shuffled"
     permute = (has_lens and shuffled and forms[1].permuted,
                has_time and shuffled and forms[-1].permuted)
-    return StreamPlan(strata_tables(grids, spp), columns, permute, has_lens, has_time)
+    patterns = (forms[0].stream == "multijitter", has_lens and forms[1].stream == "multijitter")
+    return StreamPlan(strata_tables(grids, spp), columns, permute, has_lens, has_time, patterns)
 
 
 def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None, plan=None,
@@ -178,8 +190,8 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
     scene_args = (camera.columns, cam, kind, params, rects, world.background, t_open, t_close)
     if plan is not None:
         def trace(pixels, gen=None):
-            return _kernels.pixel_means_streams(key, plan.tables, plan.permute, plan.lens,
-                                                plan.time, pixels, *scene_args, spp)
+            return _kernels.pixel_means_streams(key, plan.tables, plan.permute, plan.patterns,
+                                                plan.lens, plan.time, pixels, *scene_args, spp)
         return trace
     forms = compiled_forms(sampler, strategy, groups)
     if forms is None:

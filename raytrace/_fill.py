@@ -12,6 +12,7 @@ import numpy as np
 from samplers.kernels import jit as _jit
 from samplers.kernels import owen_coordinate as _owen, philox4x32_words as _philox
 from samplers.kernels import stratum_coordinate as _stratum
+from samplers import ONE_MINUS
 
 _WORD = 2.0 ** -32               # samplers._streams.WORD_SCALE
 _U0, _U1 = np.uint64(0), np.uint64(1)
@@ -74,16 +75,54 @@ def fill_owen(first, block, spp, scratch, digits, seeds, lens_order, time_order,
                 scratch[4, k] = t_open + _owen(digits[i, 4], seeds[p, 4]) * (t_close - t_open)
 
 
+@_jit(inline=True)
+def _shuffle(order, draws, start, size):
+    """Fisher-Yates of order[start:start + size] (already 0 .. size-1) by the bounded
+    draws[start + i] of step i (`raytrace.streams.fisher_yates`)."""
+    for i in range(size - 1, 0, -1):
+        r = draws[start + i]
+        held = order[start + r]
+        order[start + r] = order[start + i]
+        order[start + i] = held
+
+
+@_jit
+def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, out_x, out_y):
+    """One pixel's multi-jittered pattern from its ``purpose`` words
+    (`raytrace.streams.multijitter_stream`, number for number) into out_x, out_y."""
+    draws_pi, draws_sigma, pi, sigma = ints[0], ints[1], ints[2], ints[3]
+    for k in range(spp):
+        w0, w1, w2, w3 = _philox(np.uint64(k), p, np.uint64(purpose), _U0, key0, key1)
+        out_x[k] = np.float64(w0) * _WORD
+        out_y[k] = np.float64(w1) * _WORD
+        draws_pi[k] = np.int64((w2 * np.uint64(k % q + 1)) >> np.uint64(32))
+        draws_sigma[k] = np.int64((w3 * np.uint64(k % m + 1)) >> np.uint64(32))
+        pi[k] = k % q
+        sigma[k] = k % m
+    for i in range(m):
+        _shuffle(pi, draws_pi, i * q, q)
+    for j in range(q):
+        _shuffle(sigma, draws_sigma, j * m, m)
+    n = float(spp)
+    for i in range(m):
+        for j in range(q):
+            k = i * q + j
+            out_x[k] = min((out_x[k] + float(i * q + pi[k])) / n, ONE_MINUS)
+            out_y[k] = min((out_y[k] + float(j * m + sigma[j * m + i])) / n, ONE_MINUS)
+
+
 @_jit
 def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
-                  scales, lens, has_time, permute_lens, permute_time, lens_order, time_order,
-                  time_u, t_open, t_close):
-    """Uniform or jittered groups from the render's Philox streams
+                 scales, lens, has_time, permute_lens, permute_time, lens_order, time_order,
+                 time_u, patterned_pixel, patterned_lens, m, q, patterns, ints, t_open, t_close):
+    """Uniform, jittered or multi-jittered groups from the render's Philox streams
     (`raytrace.streams.stream_samples`, number for number): per pixel the purpose-1
-    words (time uniforms, Fisher-Yates draws of both padding permutations), then per
-    sample the purpose-0 words (pixel and lens uniforms)."""
-    for q in range(block):
-        p = np.uint64(pixels[first + q])
+    words (time uniforms, Fisher-Yates draws of both padding permutations) and the
+    multi-jittered patterns, then per sample the purpose-0 words (pixel and lens
+    uniforms of stratified groups)."""
+    stratified_words = (not patterned_pixel) or (lens and not patterned_lens)
+    for q_ in range(block):
+        p = np.uint64(pixels[first + q_])
         if has_time or permute_lens or permute_time:
             for j in range(spp):
                 w0, w1, w2, _ = _philox(np.uint64(j), p, _U1, _U0, key0, key1)
@@ -104,15 +143,29 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
                     held = time_order[r]
                     time_order[r] = time_order[i]
                     time_order[i] = held
+        if patterned_pixel:
+            _multijitter_pattern(p, 2, spp, m, q, key0, key1, ints, patterns[0], patterns[1])
+        if lens and patterned_lens:
+            _multijitter_pattern(p, 3, spp, m, q, key0, key1, ints, patterns[2], patterns[3])
         for j in range(spp):
-            k = q * spp + j
-            w0, w1, w2, w3 = _philox(np.uint64(j), p, _U0, _U0, key0, key1)
-            scratch[0, k] = _stratum(np.float64(w0) * _WORD, cells[0, j], counts[0], scales[0], jittered)
-            scratch[1, k] = _stratum(np.float64(w1) * _WORD, cells[1, j], counts[1], scales[1], jittered)
+            k = q_ * spp + j
+            w0, w1, w2, w3 = _U0, _U0, _U0, _U0
+            if stratified_words:
+                w0, w1, w2, w3 = _philox(np.uint64(j), p, _U0, _U0, key0, key1)
+            if patterned_pixel:
+                scratch[0, k] = patterns[0, j]
+                scratch[1, k] = patterns[1, j]
+            else:
+                scratch[0, k] = _stratum(np.float64(w0) * _WORD, cells[0, j], counts[0], scales[0], jittered)
+                scratch[1, k] = _stratum(np.float64(w1) * _WORD, cells[1, j], counts[1], scales[1], jittered)
             if lens:
                 i = lens_order[j] if permute_lens else j
-                scratch[2, k] = _stratum(np.float64(w2) * _WORD, cells[2, i], counts[2], scales[2], jittered)
-                scratch[3, k] = _stratum(np.float64(w3) * _WORD, cells[3, i], counts[3], scales[3], jittered)
+                if patterned_lens:
+                    scratch[2, k] = patterns[2, i]
+                    scratch[3, k] = patterns[3, i]
+                else:
+                    scratch[2, k] = _stratum(np.float64(w2) * _WORD, cells[2, i], counts[2], scales[2], jittered)
+                    scratch[3, k] = _stratum(np.float64(w3) * _WORD, cells[3, i], counts[3], scales[3], jittered)
             scratch[4, k] = t_open
             if has_time:
                 i = time_order[j] if permute_time else j

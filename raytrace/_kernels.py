@@ -20,6 +20,7 @@ import numpy as np
 from samplers.kernels import jit as _jit
 
 from .worlds import DEPTH_TIE
+from samplers import balanced_factors
 from samplers.kernels import available
 
 from ._fill import fill_owen as _fill_owen, fill_samples as _fill_samples
@@ -258,7 +259,8 @@ SOURCE_SAMPLES, SOURCE_STRATA, SOURCE_OWEN, SOURCE_STREAMS = 0, 1, 2, 3
 def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, uniforms_lens,
                  uniforms_time, lens_order, time_order, jittered, cells, counts, scales, digits,
                  seeds, lens, has_time, pixels, columns, cam, kind, world, rects, background,
-                 t_open, t_close, key0, key1, permute_lens, permute_time, out):
+                 t_open, t_close, key0, key1, permute_lens, permute_time, patterned_pixel,
+                 patterned_lens, mj_columns, mj_rows, out):
     """Mean value of each of ``count`` pixels' ``spp`` samples into ``out``, traced in
     blocks of about BLOCK_SAMPLES samples. ``source`` says where samples come from:
     drawn by numpy (``samples``), rebuilt from the uniforms of uniform or jittered
@@ -271,6 +273,9 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
     # one pixel's padding orders (and, past spp, its Fisher-Yates draws) and time uniforms
     stream_lens, stream_time = np.zeros(2 * spp, dtype=np.int64), np.zeros(2 * spp, dtype=np.int64)
     stream_u = np.zeros(spp)
+    # one pixel's multi-jittered pixel and lens patterns, and their permutations' work
+    patterns = np.zeros((4, spp)) if patterned_pixel or patterned_lens else np.zeros((4, 1))
+    ints = np.zeros((4, spp), dtype=np.int64) if patterned_pixel or patterned_lens else np.zeros((4, 1), dtype=np.int64)
     for first in range(0, count, per_block):
         block = min(per_block, count - first)
         if source == SOURCE_SAMPLES:
@@ -286,7 +291,8 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
         else:
             _fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
                           scales, lens, has_time, permute_lens, permute_time, stream_lens,
-                          stream_time, stream_u, t_open, t_close)
+                          stream_time, stream_u, patterned_pixel, patterned_lens, mj_columns,
+                          mj_rows, patterns, ints, t_open, t_close)
         for q in range(block):
             col = float(pixels[first + q] % columns)
             row = float(pixels[first + q] // columns)
@@ -300,7 +306,7 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
 def _run(source, count, spp, pixels, columns, cam, kind, world, rects, background, t_open,
          t_close, lens, has_time, samples=None, time_index=-1, uniforms=(None, None, None),
          orders=(None, None), jittered=False, cells=None, counts=None, scales=None,
-         digits=None, seeds=None, key=0, permute=(False, False)):
+         digits=None, seeds=None, key=0, permute=(False, False), patterns=(False, False)):
     """Call `_pixel_means` with placeholders for the inputs ``source`` does not use."""
     if not available():
         raise ImportError("engine='numba' needs numba (pip install numba)")
@@ -308,6 +314,7 @@ def _run(source, count, spp, pixels, columns, cam, kind, world, rects, backgroun
     no2, no1 = np.zeros((1, 1)), np.zeros(1)
     no2u = np.zeros((1, 1), dtype=np.uint64)
     needs_identity = source != SOURCE_STREAMS and any(o is None for o in orders)
+    factors = balanced_factors(spp, 2) if any(patterns) else (1, 1)
     identity = np.tile(np.arange(spp), (count, 1)) if needs_identity else no2i
     out = np.empty(count)
     _pixel_means(source, count, spp, no3 if samples is None else np.ascontiguousarray(samples),
@@ -318,7 +325,7 @@ def _run(source, count, spp, pixels, columns, cam, kind, world, rects, backgroun
                  no2u if seeds is None else seeds, bool(lens), bool(has_time), pixels, columns,
                  cam, kind, world, rects, float(background), float(t_open), float(t_close),
                  np.uint64(key & 0xFFFFFFFF), np.uint64(key >> 32), bool(permute[0]),
-                 bool(permute[1]), out)
+                 bool(permute[1]), bool(patterns[0]), bool(patterns[1]), *factors, out)
     return out
 
 
@@ -354,12 +361,13 @@ def pixel_means_owen(draws, pixels, columns, cam, kind, world, rects, background
                 orders=(lens_order, time_order), digits=digits, seeds=seeds)
 
 
-def pixel_means_streams(key, tables, permute, lens, has_time, pixels, columns, cam, kind, world,
-                        rects, background, t_open, t_close, spp):
-    """Pixel means of uniform or jittered groups drawn from the render's Philox streams
-    (`raytrace.streams`) inside the kernel; ``permute`` (lens, time) says which groups
-    padding reorders."""
+def pixel_means_streams(key, tables, permute, patterns, lens, has_time, pixels, columns, cam, kind,
+                        world, rects, background, t_open, t_close, spp):
+    """Pixel means of uniform, jittered or multi-jittered groups drawn from the render's
+    Philox streams (`raytrace.streams`) inside the kernel; ``permute`` (lens, time) says
+    which groups padding reorders, ``patterns`` (pixel, lens) which are multi-jittered."""
     jittered, cells, counts, scales = tables
     return _run(SOURCE_STREAMS, len(pixels), spp, pixels, columns, cam, kind, world, rects,
                 background, t_open, t_close, lens=lens, has_time=has_time, jittered=jittered,
-                cells=cells, counts=counts, scales=scales, key=key, permute=permute)
+                cells=cells, counts=counts, scales=scales, key=key, permute=permute,
+                patterns=patterns)

@@ -6,13 +6,15 @@ which `render` draws once from its ``rng``. A pixel's samples therefore depend o
 nothing but the key and the pixel: not on the chunk it falls in, the thread that
 traces it, the engine, or which window of the image is rendered (`render(region=)`).
 
-Samplers whose `samplers.CompiledForm` has the 'strata' layout (uniform, jittered) are
-drawn this way in full, inside the compiled kernel as here in numpy:
+Samplers whose `samplers.CompiledForm` has the 'strata' layout (uniform, jittered) or
+the 'multijitter' stream are drawn this way in full, inside the compiled kernel as
+here in numpy:
 
 - purpose 0, words 0-3: the uniforms of the pixel x, pixel y, lens u and lens v
   coordinates of sample j;
 - purpose 1, word 0: the time uniform of sample j; words 1 and 2 at sample i: the
-  Fisher-Yates draws at step i of the lens and of the time padding permutation.
+  Fisher-Yates draws at step i of the lens and of the time padding permutation;
+- purposes 2 and 3: a multi-jittered pixel and lens pattern (`multijitter_stream`).
 
 A stratified group's coordinate of sample j is ``(u_j + cell) / count`` with its cell
 in C order of the group's grid (`samplers.jittered` places point i in cell i); the lens
@@ -32,9 +34,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from samplers import ONE_MINUS, bounded, key_words, philox4x32, word_uniforms
+from samplers import ONE_MINUS, balanced_factors, bounded, key_words, philox4x32, word_uniforms
 
-PURPOSE_COORDINATES, PURPOSE_EXTRA = 0, 1
+PURPOSE_COORDINATES, PURPOSE_EXTRA, PURPOSE_PIXEL_PATTERN, PURPOSE_LENS_PATTERN = 0, 1, 2, 3
 #: the largest tile of the numpy-drawn samplers, in pixels (consecutive flat indices)
 TILE_MAX = 4096
 # rays a tile holds at most (beyond one pixel's spp): a render's chunk, so a numpy
@@ -70,35 +72,74 @@ def _words(key, pixels, spp, purpose):
     return np.stack(philox4x32(samples, where, purpose, 0, k0, k1))
 
 
-def stream_orders(key, pixels, spp, word):
-    """(P, spp) padding permutations of ``pixels``: Fisher-Yates (i = spp-1 .. 1, swap i
-    with ``bounded(word_i, i + 1)``) over word ``word`` of purpose 1 (1: lens, 2: time)."""
-    draws = _words(key, pixels, spp, PURPOSE_EXTRA)[word]
-    orders = np.tile(np.arange(spp), (len(pixels), 1))
-    rows = np.arange(len(pixels))
-    for i in range(spp - 1, 0, -1):
-        j = bounded(draws[:, i], i + 1).astype(np.intp)
+def fisher_yates(draws):
+    """Permutations of range(L) (one per row of ``draws`` (..., L), intp): for i = L-1 .. 1,
+    swap i with ``bounded(draws[..., i], i + 1)`` (draws[..., 0] is not read)."""
+    size = draws.shape[-1]
+    flat = draws.reshape(-1, size)
+    orders = np.tile(np.arange(size), (len(flat), 1))
+    rows = np.arange(len(flat))
+    for i in range(size - 1, 0, -1):
+        j = bounded(flat[:, i], i + 1).astype(np.intp)
         held = orders[rows, j]
         orders[rows, j] = orders[:, i]
         orders[:, i] = held
-    return orders
+    return orders.reshape(draws.shape)
 
 
-def stream_samples(key, pixels, spp, tables, columns_used, permute):
+def stream_orders(key, pixels, spp, word):
+    """(P, spp) padding permutations of ``pixels``: `fisher_yates` over word ``word`` of
+    purpose 1 (1: lens, 2: time)."""
+    return fisher_yates(_words(key, pixels, spp, PURPOSE_EXTRA)[word])
+
+
+def multijitter_stream(key, pixels, spp, purpose):
+    """(P, spp, 2) multi-jittered patterns (`samplers.multijitter`'s construction: point
+    (column i, row j), k = i q + j, at sub-column i q + pi_i(j) and sub-row
+    j m + sigma_j(i)) from the words of ``purpose`` (2: pixel group, 3: lens group):
+    words 0 and 1 of sample k its jitter, word 2 of sample i q + s the Fisher-Yates
+    draw at step s of pi_i, word 3 of sample j m + s that of sigma_j."""
+    m, q = balanced_factors(spp, 2)
+    words = _words(key, pixels, spp, purpose)
+    count = len(pixels)
+    pi = fisher_yates(words[2].reshape(count, m, q))                   # [p, i, j]
+    sigma = fisher_yates(words[3].reshape(count, q, m))                # [p, j, i]
+    column = np.arange(m).reshape(m, 1)
+    row = np.arange(q).reshape(1, q)
+    points = np.empty((count, spp, 2))
+    points[..., 0] = (word_uniforms(words[0]) + (column * q + pi).reshape(count, spp)) / spp
+    points[..., 1] = (word_uniforms(words[1])
+                      + (row * m + sigma.transpose(0, 2, 1)).reshape(count, spp)) / spp
+    return np.minimum(points, ONE_MINUS)
+
+
+def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(False, False)):
     """(P, spp, d) camera samples of ``pixels`` from the render's streams, the kernel's
     five columns (pixel x, y, lens u, v, time) restricted to ``columns_used``.
 
     ``tables`` are `raytrace._compiled.strata_tables` (stratified, cells (5, spp),
     counts (5,), scales (5,)); ``permute`` says whether the lens and the time group
-    are reordered by their padding permutations (strategy 'shuffled')."""
+    are reordered by their padding permutations (strategy 'shuffled'); ``patterns``
+    whether the pixel and the lens group are multi-jittered (`multijitter_stream`)
+    rather than stratified by the tables."""
     stratified, cells, counts, _ = tables
     coords = _words(key, pixels, spp, PURPOSE_COORDINATES)
     extra = _words(key, pixels, spp, PURPOSE_EXTRA) if 4 in columns_used else None
     identity = np.tile(np.arange(spp), (len(pixels), 1))
     lens_order = stream_orders(key, pixels, spp, 1) if permute[0] else identity
     time_order = stream_orders(key, pixels, spp, 2) if permute[1] else identity
+    rows = np.arange(len(pixels))[:, None]
+    drawn = {}
+    if patterns[0]:
+        drawn[0] = multijitter_stream(key, pixels, spp, PURPOSE_PIXEL_PATTERN)
+    if patterns[1] and 2 in columns_used:
+        drawn[2] = multijitter_stream(key, pixels, spp, PURPOSE_LENS_PATTERN)[rows, lens_order]
     out = np.empty((len(pixels), spp, len(columns_used)))
     for k, column in enumerate(columns_used):
+        group = 0 if column < 2 else 2 if column < 4 else 4
+        if group in drawn:
+            out[..., k] = drawn[group][..., column - group]
+            continue
         words = coords[column] if column < 4 else extra[0]
         u = word_uniforms(words)
         if stratified:

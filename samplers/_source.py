@@ -44,6 +44,11 @@ class CompiledForm:
         Whether padding (`stratified_groups`) reorders this sampler's group by a random
         permutation; False where a permutation changes nothing in distribution
         (independent uniform points), which skips its draws.
+    stream : {None, 'multijitter'}, optional
+        How a renderer draws this sampler from counter-based streams instead of a
+        generator (`raytrace.streams`): 'multijitter', Chiu et al.'s column and row
+        permutations and jitter from Philox words. 'strata' layouts are drawn from
+        streams without it; None otherwise: the renderer draws from a generator.
     """
 
     draw: Callable
@@ -51,12 +56,15 @@ class CompiledForm:
     layout: str = "points"
     grid: Callable | None = None
     permuted: bool = True
+    stream: str | None = None
 
     def __post_init__(self):
         if self.layout not in LAYOUTS:
             raise ValueError(f"layout must be one of {LAYOUTS}, got {self.layout!r}")
         if not callable(self.draw) or not callable(self.build):
             raise TypeError(f"draw and build must be callable, got {self.draw!r}, {self.build!r}")
+        if self.stream not in (None, "multijitter"):
+            raise ValueError(f"stream must be None or 'multijitter', got {self.stream!r}")
         if self.layout == "strata" and self.grid is not None and not callable(self.grid):
             raise TypeError(f"grid must be callable or None, got {self.grid!r}")
 

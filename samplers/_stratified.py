@@ -281,4 +281,4 @@ def _multijitter_compiled(draws, n, dim):
     return multijitter_points(compiled_decode(codes_pi, q), compiled_decode(codes_sigma, m), jitter)
 
 
-MULTIJITTER_FORM = CompiledForm(_multijitter_draws, _multijitter_compiled)
+MULTIJITTER_FORM = CompiledForm(_multijitter_draws, _multijitter_compiled, stream="multijitter")

@@ -99,27 +99,29 @@ def test_padding_permutations_are_uniform_over_all_permutations(spp):
     assert stats.chisquare(list(seen.values())).pvalue > 1e-4
 
 
-def _stream_patterns(spp, key, pixels=64, scene="rect-defocus", sampler="jittered"):
+def _stream_patterns(spp, key, sampler, pixels=64):
     """Each pixel's (spp, 4) pattern of a render's streams (pixel x, y, lens u, v)."""
     from raytrace._compiled import stream_plan
 
     plan = stream_plan(sampler, "shuffled", (2, 2), spp)
-    return stream_samples(key, np.arange(pixels), spp, plan.tables, plan.columns, plan.permute)
+    return stream_samples(key, np.arange(pixels), spp, plan.tables, plan.columns, plan.permute,
+                          plan.patterns)
 
 
-@pytest.mark.parametrize("spp", [16, 64])
-def test_the_audit_finds_the_stream_patterns_jittered_independent_and_uniform(spp):
-    """The audit's own checks on what the streams make: each group of each pixel is a
-    jittered pattern (its registered claims hold), pixels one apart are independent
-    replicates, and the 4D samples are uniform."""
+@pytest.mark.parametrize("sampler", ["jittered", "multijitter"])
+@pytest.mark.parametrize("spp", [12, 16, 64])
+def test_the_audit_finds_the_stream_patterns_keep_their_claims_independent_and_uniform(sampler, spp):
+    """The audit's own checks on what the streams make: each group of each pixel keeps
+    its sampler's registered claims (jittered: one point per cell; multijitter: that and
+    Latin), pixels one apart are independent replicates, and the 4D samples are uniform."""
     from analysis.audit import audit_points
 
-    patterns = _stream_patterns(spp, key=2026)
-    claims = samplers.info("jittered").claims
+    patterns = _stream_patterns(spp, 2026, sampler)
+    claims = samplers.info(sampler).claims
     for group in ((0, 1), (2, 3)):
         report = audit_points(patterns[..., list(group)], name="streams", claims=claims)
-        assert all(c["holds"] for c in report["claims"] if c["holds"] is not None), \
-            report["claims"]
+        checked = [c for c in report["claims"] if c["holds"] is not None]
+        assert checked and all(c["holds"] for c in checked), report["claims"]
         assert report["grid"]["one_per_cell"]
     report = audit_points(patterns, name="streams", claims={"replicates_independent": True})
     assert report["replicates_independent"] and report["uniform_p"] > 1e-4
@@ -128,13 +130,30 @@ def test_the_audit_finds_the_stream_patterns_jittered_independent_and_uniform(sp
     assert abs(r) < 5 / math.sqrt(patterns[..., 0].size)
 
 
+def test_a_multijittered_stream_pattern_is_jittered_and_latin_at_every_count():
+    from raytrace.streams import multijitter_stream
+
+    for spp in (1, 2, 6, 7, 12, 16, 30):
+        m, q = samplers.balanced_factors(spp, 2)
+        for pattern in multijitter_stream(7, np.arange(20), spp, 2):
+            for axis in (0, 1):
+                assert sorted((pattern[:, axis] * spp).astype(int)) == list(range(spp))
+            assert len({(int(x * m), int(y * q)) for x, y in pattern}) == spp
+
+
 def test_the_numpy_and_compiled_engines_draw_the_same_stream_samples():
     scene = raytrace.scene.variant("motion", resolution=[16, 8])
-    for sampler in ("uniform", "jittered"):
+    for sampler in ("uniform", "jittered", "multijitter"):
         for strategy in raytrace.STRATEGIES:
+            if sampler == "multijitter" and strategy == "joint":
+                continue                  # 2D only: the scene draws 3 dimensions
             a = raytrace.render(scene, sampler, 9, strategy=strategy, rng=5, engine="numpy")
             b = raytrace.render(scene, sampler, 9, strategy=strategy, rng=5, engine="numba")
             assert np.array_equal(a, b), (sampler, strategy)
+    pinhole = raytrace.scene.variant("checker-tilted", resolution=[16, 8])
+    a = raytrace.render(pinhole, "multijitter", 12, strategy="joint", rng=5, engine="numpy")
+    assert np.array_equal(a, raytrace.render(pinhole, "multijitter", 12, strategy="joint", rng=5,
+                                             engine="numba"))
 
 
 def test_tiles_depend_on_spp_alone_and_hold_bounded_rays():
