@@ -22,7 +22,7 @@ from ._pmj import pmj02
 from ._poisson import poisson
 from ._qmc import halton, sobol
 from ._registry import SamplerInfo, get, info, names, register, unregister
-from ._source import CompiledForm
+from ._source import CompiledForm, check_form
 from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
 from ._streams import bounded, key_words, philox4x32, word_uniforms
 from ._bluenoise import dithered, void_and_cluster
@@ -31,7 +31,7 @@ from ._validate import ONE_MINUS, as_generator, available_memory, check_batch, c
 
 __all__ = [
     "CompiledForm", "DISK_MAPS", "dithered", "void_and_cluster", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
-    "available_memory", "balanced_factors", "bounded", "check_batch", "check_int", "check_memory", "cmj", "concentric_map", "disk_map",
+    "available_memory", "balanced_factors", "bounded", "check_batch", "check_form", "check_int", "check_memory", "cmj", "concentric_map", "disk_map",
     "fair_integers", "get", "grid4d", "halton", "info", "jittered", "key_words", "modulo_counts",
     "multijitter", "naive_map", "names", "nqueens", "nqueens_base",
     "nested_uniform_scramble", "nrooks", "oa", "oa_jittered", "bose_array", "philox4x32", "pmj02", "poisson", "polar_map", "random_orders",

@@ -118,3 +118,40 @@ def test_forms_are_checked_when_registered():
     with pytest.raises(TypeError, match="compiled must be a samplers.CompiledForm"):
         samplers.register("test-bad", shifted_lattice, compiled=_lattice_build)
     assert "test-bad" not in samplers.names()
+
+
+@pytest.mark.parametrize("name", COMPILED)
+def test_check_form_passes_every_built_in_form(name):
+    samplers.check_form(name)
+
+
+def test_check_form_names_a_form_that_draws_or_builds_otherwise():
+    """samplers.check_form, the plugin authors' check, fails on each way a form can lie."""
+    def sampler(n, dim=2, *, rng=None, batch=None):
+        gen = samplers.as_generator(rng)
+        points = gen.random((batch or 1, n, dim))
+        return points if batch is not None else points[0]
+
+    draw = lambda gen, count, n, dim: gen.random((count, n, dim))            # noqa: E731
+    forms = {
+        "takes other numbers": samplers.CompiledForm(
+            lambda gen, count, n, dim: np.concatenate([draw(gen, count, n, dim), gen.random((1, n, dim))])[:count],
+            lambda d, n, dim: d),
+        "other points": samplers.CompiledForm(draw, lambda d, n, dim: np.minimum(d * 0.999, 1)),
+        "builds float32": samplers.CompiledForm(draw, lambda d, n, dim: d.astype(np.float32)),
+    }
+    messages = {"takes other numbers": "takes other numbers from the generator",
+                "other points": "builds other points", "builds float32": "builds float32"}
+    for what, form in forms.items():
+        samplers.register("test-lying-form", sampler, compiled=form, replace=True)
+        try:
+            with pytest.raises(ValueError, match=messages[what]):
+                samplers.check_form("test-lying-form")
+        finally:
+            samplers.unregister("test-lying-form")
+    samplers.register("test-no-form", sampler)
+    try:
+        with pytest.raises(ValueError, match="has no CompiledForm"):
+            samplers.check_form("test-no-form")
+    finally:
+        samplers.unregister("test-no-form")
