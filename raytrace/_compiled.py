@@ -134,10 +134,19 @@ class StreamPlan:
     lens: bool
     time: bool
     patterns: tuple = (False, False)        # (pixel, lens) multi-jittered
+    factors: tuple | None = None            # their m x q grid (None: balanced_factors)
 
 
 def _streamed(form):
-    return form.layout == "strata" or form.stream == "multijitter"
+    return form.layout == "strata" or form.stream is not None
+
+
+def _patterned(form, dim):
+    return form.stream is not None and dim == 2
+
+
+def _nrooks_1d(spp, dim):
+    return (spp,) if dim == 1 else None
 
 
 def stream_plan(sampler, strategy, groups, spp):
@@ -149,13 +158,14 @@ def stream_plan(sampler, strategy, groups, spp):
     names = group_names(groups)
     columns = tuple(c for name in names for c in _COLUMNS[name])
     has_lens, has_time = "lens" in names, names[-1] == "time"
+    factors = (spp, 1) if any(form.stream == "nrooks" for form in forms) else None
     if strategy == "joint":
         form = forms[0]
-        if form.stream == "multijitter":
+        if form.stream is not None:
             if sum(groups) != 2:
-                return None
+                return None           # a pattern stream is 2D; numpy draws the rest
             return StreamPlan(strata_tables({}, spp), columns, (False, False), False, False,
-                              (True, False))
+                              (True, False), factors)
         grid = form.grid(spp, sum(groups)) if form.grid is not None else None
         cells, counts = np.zeros((5, spp)), np.ones(5)
         if grid is not None:
@@ -164,13 +174,19 @@ def stream_plan(sampler, strategy, groups, spp):
         scales = np.array([1.0 / c if (int(c) & (int(c) - 1)) == 0 else 0.0 for c in counts])
         return StreamPlan((grid is not None, cells, counts, scales), columns, (False, False),
                           has_lens, has_time)
-    grids = {name: form.grid(spp, dim) if form.layout == "strata" and form.grid is not None else None
+    if any(form.stream is not None and dim not in (1, 2) for form, dim in zip(forms, groups)):
+        return None
+    # a 1D group of a pattern stream: N-rooks' is one point per 1/n (multijitter's 1D
+    # groups are drawn as jittered, `samples.group_samplers`)
+    grids = {name: (form.grid(spp, dim) if form.layout == "strata" and form.grid is not None
+                    else _nrooks_1d(spp, dim) if form.stream == "nrooks" else None)
              for name, form, dim in zip(names, forms, groups)}
     shuffled = strategy == "shuffled"
     permute = (has_lens and shuffled and forms[1].permuted,
                has_time and shuffled and forms[-1].permuted)
-    patterns = (forms[0].stream == "multijitter", has_lens and forms[1].stream == "multijitter")
-    return StreamPlan(strata_tables(grids, spp), columns, permute, has_lens, has_time, patterns)
+    patterns = (_patterned(forms[0], groups[0]), has_lens and _patterned(forms[1], groups[1]))
+    return StreamPlan(strata_tables(grids, spp), columns, permute, has_lens, has_time, patterns,
+                      factors)
 
 
 def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None, plan=None,
@@ -191,7 +207,8 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
     if plan is not None:
         def trace(pixels, gen=None):
             return _kernels.pixel_means_streams(key, plan.tables, plan.permute, plan.patterns,
-                                                plan.lens, plan.time, pixels, *scene_args, spp)
+                                                plan.factors, plan.lens, plan.time, pixels,
+                                                *scene_args, spp)
         return trace
     forms = compiled_forms(sampler, strategy, groups)
     if forms is None:

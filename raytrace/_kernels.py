@@ -306,7 +306,8 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
 def _run(source, count, spp, pixels, columns, cam, kind, world, rects, background, t_open,
          t_close, lens, has_time, samples=None, time_index=-1, uniforms=(None, None, None),
          orders=(None, None), jittered=False, cells=None, counts=None, scales=None,
-         digits=None, seeds=None, key=0, permute=(False, False), patterns=(False, False)):
+         digits=None, seeds=None, key=0, permute=(False, False), patterns=(False, False),
+         factors=None):
     """Call `_pixel_means` with placeholders for the inputs ``source`` does not use."""
     if not available():
         raise ImportError("engine='numba' needs numba (pip install numba)")
@@ -314,7 +315,10 @@ def _run(source, count, spp, pixels, columns, cam, kind, world, rects, backgroun
     no2, no1 = np.zeros((1, 1)), np.zeros(1)
     no2u = np.zeros((1, 1), dtype=np.uint64)
     needs_identity = source != SOURCE_STREAMS and any(o is None for o in orders)
-    factors = balanced_factors(spp, 2) if any(patterns) else (1, 1)
+    if not any(patterns):
+        factors = (1, 1)
+    elif factors is None:
+        factors = balanced_factors(spp, 2)
     identity = np.tile(np.arange(spp), (count, 1)) if needs_identity else no2i
     out = np.empty(count)
     _pixel_means(source, count, spp, no3 if samples is None else np.ascontiguousarray(samples),
@@ -361,13 +365,14 @@ def pixel_means_owen(draws, pixels, columns, cam, kind, world, rects, background
                 orders=(lens_order, time_order), digits=digits, seeds=seeds)
 
 
-def pixel_means_streams(key, tables, permute, patterns, lens, has_time, pixels, columns, cam, kind,
-                        world, rects, background, t_open, t_close, spp):
+def pixel_means_streams(key, tables, permute, patterns, factors, lens, has_time, pixels, columns,
+                        cam, kind, world, rects, background, t_open, t_close, spp):
     """Pixel means of uniform, jittered or multi-jittered groups drawn from the render's
     Philox streams (`raytrace.streams`) inside the kernel; ``permute`` (lens, time) says
-    which groups padding reorders, ``patterns`` (pixel, lens) which are multi-jittered."""
+    which groups padding reorders, ``patterns`` (pixel, lens) which are multi-jittered
+    on the grid ``factors`` (None: `samplers.balanced_factors`)."""
     jittered, cells, counts, scales = tables
     return _run(SOURCE_STREAMS, len(pixels), spp, pixels, columns, cam, kind, world, rects,
                 background, t_open, t_close, lens=lens, has_time=has_time, jittered=jittered,
                 cells=cells, counts=counts, scales=scales, key=key, permute=permute,
-                patterns=patterns)
+                patterns=patterns, factors=factors)

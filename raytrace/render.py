@@ -175,7 +175,7 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
                 image[pixels] = kernel(pixels)
                 return
             samples = stream_samples(key, pixels, spp, plan.tables, plan.columns, plan.permute,
-                                     plan.patterns)
+                                     plan.patterns, plan.factors)
             values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, None,
                                   samples=samples)
             image[pixels] = values.mean(axis=1)

@@ -7,14 +7,15 @@ nothing but the key and the pixel: not on the chunk it falls in, the thread that
 traces it, the engine, or which window of the image is rendered (`render(region=)`).
 
 Samplers whose `samplers.CompiledForm` has the 'strata' layout (uniform, jittered) or
-the 'multijitter' stream are drawn this way in full, inside the compiled kernel as
+a 'multijitter' or 'nrooks' stream are drawn this way in full, inside the compiled kernel as
 here in numpy:
 
 - purpose 0, words 0-3: the uniforms of the pixel x, pixel y, lens u and lens v
   coordinates of sample j;
 - purpose 1, word 0: the time uniform of sample j; words 1 and 2 at sample i: the
   Fisher-Yates draws at step i of the lens and of the time padding permutation;
-- purposes 2 and 3: a multi-jittered pixel and lens pattern (`multijitter_stream`).
+- purposes 2 and 3: a multi-jittered (or N-rooks) pixel and lens pattern
+  (`multijitter_stream`).
 
 A stratified group's coordinate of sample j is ``(u_j + cell) / count`` with its cell
 in C order of the group's grid (`samplers.jittered` places point i in cell i); the lens
@@ -93,13 +94,15 @@ def stream_orders(key, pixels, spp, word):
     return fisher_yates(_words(key, pixels, spp, PURPOSE_EXTRA)[word])
 
 
-def multijitter_stream(key, pixels, spp, purpose):
+def multijitter_stream(key, pixels, spp, purpose, factors=None):
     """(P, spp, 2) multi-jittered patterns (`samplers.multijitter`'s construction: point
     (column i, row j), k = i q + j, at sub-column i q + pi_i(j) and sub-row
     j m + sigma_j(i)) from the words of ``purpose`` (2: pixel group, 3: lens group):
     words 0 and 1 of sample k its jitter, word 2 of sample i q + s the Fisher-Yates
-    draw at step s of pi_i, word 3 of sample j m + s that of sigma_j."""
-    m, q = balanced_factors(spp, 2)
+    draw at step s of pi_i, word 3 of sample j m + s that of sigma_j. ``factors`` (m, q)
+    default to `samplers.balanced_factors`; (spp, 1) gives N-rooks (x in stratum k, y in
+    stratum sigma(k)), as `samplers.nrooks` places point k."""
+    m, q = balanced_factors(spp, 2) if factors is None else factors
     words = _words(key, pixels, spp, purpose)
     count = len(pixels)
     pi = fisher_yates(words[2].reshape(count, m, q))                   # [p, i, j]
@@ -113,15 +116,16 @@ def multijitter_stream(key, pixels, spp, purpose):
     return np.minimum(points, ONE_MINUS)
 
 
-def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(False, False)):
+def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(False, False),
+                   factors=None):
     """(P, spp, d) camera samples of ``pixels`` from the render's streams, the kernel's
     five columns (pixel x, y, lens u, v, time) restricted to ``columns_used``.
 
     ``tables`` are `raytrace._compiled.strata_tables` (stratified, cells (5, spp),
     counts (5,), scales (5,)); ``permute`` says whether the lens and the time group
     are reordered by their padding permutations (strategy 'shuffled'); ``patterns``
-    whether the pixel and the lens group are multi-jittered (`multijitter_stream`)
-    rather than stratified by the tables."""
+    whether the pixel and the lens group are multi-jittered (`multijitter_stream`, on
+    the grid ``factors``) rather than stratified by the tables."""
     stratified, cells, counts, _ = tables
     coords = _words(key, pixels, spp, PURPOSE_COORDINATES)
     extra = _words(key, pixels, spp, PURPOSE_EXTRA) if 4 in columns_used else None
@@ -131,9 +135,9 @@ def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(Fa
     rows = np.arange(len(pixels))[:, None]
     drawn = {}
     if patterns[0]:
-        drawn[0] = multijitter_stream(key, pixels, spp, PURPOSE_PIXEL_PATTERN)
+        drawn[0] = multijitter_stream(key, pixels, spp, PURPOSE_PIXEL_PATTERN, factors)
     if patterns[1] and 2 in columns_used:
-        drawn[2] = multijitter_stream(key, pixels, spp, PURPOSE_LENS_PATTERN)[rows, lens_order]
+        drawn[2] = multijitter_stream(key, pixels, spp, PURPOSE_LENS_PATTERN, factors)[rows, lens_order]
     out = np.empty((len(pixels), spp, len(columns_used)))
     for k, column in enumerate(columns_used):
         group = 0 if column < 2 else 2 if column < 4 else 4

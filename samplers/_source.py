@@ -16,6 +16,7 @@ from typing import Callable
 import numpy as np
 
 LAYOUTS = ("points", "strata", "digits")
+STREAMS = (None, "multijitter", "nrooks")
 
 
 @dataclass(frozen=True)
@@ -44,11 +45,13 @@ class CompiledForm:
         Whether padding (`stratified_groups`) reorders this sampler's group by a random
         permutation; False where a permutation changes nothing in distribution
         (independent uniform points), which skips its draws.
-    stream : {None, 'multijitter'}, optional
-        How a renderer draws this sampler from counter-based streams instead of a
-        generator (`raytrace.streams`): 'multijitter', Chiu et al.'s column and row
-        permutations and jitter from Philox words. 'strata' layouts are drawn from
-        streams without it; None otherwise: the renderer draws from a generator.
+    stream : {None, 'multijitter', 'nrooks'}, optional
+        How a renderer draws this sampler's 2D groups from counter-based streams instead
+        of a generator (`raytrace.streams`): 'multijitter', Chiu et al.'s column and row
+        permutations and jitter from Philox words on the sampler's m x q grid; 'nrooks',
+        the same on the n x 1 grid (x in stratum k, y in stratum sigma(k)), its 1D
+        groups one point per 1/n. 'strata' layouts are drawn from streams without it;
+        None otherwise: the renderer draws from a generator.
     """
 
     draw: Callable
@@ -63,8 +66,8 @@ class CompiledForm:
             raise ValueError(f"layout must be one of {LAYOUTS}, got {self.layout!r}")
         if not callable(self.draw) or not callable(self.build):
             raise TypeError(f"draw and build must be callable, got {self.draw!r}, {self.build!r}")
-        if self.stream not in (None, "multijitter"):
-            raise ValueError(f"stream must be None or 'multijitter', got {self.stream!r}")
+        if self.stream not in STREAMS:
+            raise ValueError(f"stream must be one of {STREAMS}, got {self.stream!r}")
         if self.layout == "strata" and self.grid is not None and not callable(self.grid):
             raise TypeError(f"grid must be callable or None, got {self.grid!r}")
 

@@ -272,7 +272,7 @@ def _multijitter_build(draws, n, dim):
     return finish(points, count)
 
 
-NROOKS_FORM = CompiledForm(_nrooks_draws, _nrooks_build)
+NROOKS_FORM = CompiledForm(_nrooks_draws, _nrooks_build, stream="nrooks")
 def _multijitter_compiled(draws, n, dim):
     from .kernels import multijitter_points
 

@@ -108,12 +108,12 @@ def _stream_patterns(spp, key, sampler, pixels=64):
                           plan.patterns)
 
 
-@pytest.mark.parametrize("sampler", ["jittered", "multijitter"])
+@pytest.mark.parametrize("sampler", ["jittered", "multijitter", "nrooks"])
 @pytest.mark.parametrize("spp", [12, 16, 64])
 def test_the_audit_finds_the_stream_patterns_keep_their_claims_independent_and_uniform(sampler, spp):
     """The audit's own checks on what the streams make: each group of each pixel keeps
     its sampler's registered claims (jittered: one point per cell; multijitter: that and
-    Latin), pixels one apart are independent replicates, and the 4D samples are uniform."""
+    Latin; nrooks: Latin), pixels one apart are independent replicates, and the 4D samples are uniform."""
     from analysis.audit import audit_points
 
     patterns = _stream_patterns(spp, 2026, sampler)
@@ -122,7 +122,7 @@ def test_the_audit_finds_the_stream_patterns_keep_their_claims_independent_and_u
         report = audit_points(patterns[..., list(group)], name="streams", claims=claims)
         checked = [c for c in report["claims"] if c["holds"] is not None]
         assert checked and all(c["holds"] for c in checked), report["claims"]
-        assert report["grid"]["one_per_cell"]
+        assert "grid" not in claims or report["grid"]["one_per_cell"]
     report = audit_points(patterns, name="streams", claims={"replicates_independent": True})
     assert report["replicates_independent"] and report["uniform_p"] > 1e-4
     # padding pairs lens cell with pixel cell at random: no correlation of the two
@@ -143,7 +143,7 @@ def test_a_multijittered_stream_pattern_is_jittered_and_latin_at_every_count():
 
 def test_the_numpy_and_compiled_engines_draw_the_same_stream_samples():
     scene = raytrace.scene.variant("motion", resolution=[16, 8])
-    for sampler in ("uniform", "jittered", "multijitter"):
+    for sampler in ("uniform", "jittered", "multijitter", "nrooks"):
         for strategy in raytrace.STRATEGIES:
             if sampler == "multijitter" and strategy == "joint":
                 continue                  # 2D only: the scene draws 3 dimensions
@@ -151,9 +151,10 @@ def test_the_numpy_and_compiled_engines_draw_the_same_stream_samples():
             b = raytrace.render(scene, sampler, 9, strategy=strategy, rng=5, engine="numba")
             assert np.array_equal(a, b), (sampler, strategy)
     pinhole = raytrace.scene.variant("checker-tilted", resolution=[16, 8])
-    a = raytrace.render(pinhole, "multijitter", 12, strategy="joint", rng=5, engine="numpy")
-    assert np.array_equal(a, raytrace.render(pinhole, "multijitter", 12, strategy="joint", rng=5,
-                                             engine="numba"))
+    for sampler in ("multijitter", "nrooks"):
+        a = raytrace.render(pinhole, sampler, 12, strategy="joint", rng=5, engine="numpy")
+        assert np.array_equal(a, raytrace.render(pinhole, sampler, 12, strategy="joint", rng=5,
+                                                 engine="numba"))
 
 
 def test_tiles_depend_on_spp_alone_and_hold_bounded_rays():
@@ -163,7 +164,7 @@ def test_tiles_depend_on_spp_alone_and_hold_bounded_rays():
         assert tile * spp <= max(1 << 16, spp)
 
 
-SAMPLERS = ["uniform", "jittered", "multijitter", "sobol-owen", "pmj02", "zsobol", "dithered"]
+SAMPLERS = ["uniform", "jittered", "multijitter", "nrooks", "sobol-owen", "pmj02", "zsobol", "dithered"]
 
 
 @settings(max_examples=25, deadline=None)
