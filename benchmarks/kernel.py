@@ -7,7 +7,8 @@
   samples of checker-horizon, then the whole compiled render per ray, and the share
   of the bound each reaches: (mul and add operations a ray needs) x (time per
   operation at the bound) / (measured time per ray);
-- draws: what the same render spends drawing its samples from numpy's generator.
+- draws: what one Philox4x32-10 call (the four uniforms of a ray, drawn inside the
+  kernel since issue 26) costs.
 Run:
     python benchmarks/kernel.py
 """
@@ -18,7 +19,7 @@ import _path  # noqa: F401  (must precede the samplers import)
 from _path import best_of, load_local  # noqa: E402
 import numpy as np  # noqa: E402
 
-from samplers.kernels import jit  # noqa: E402
+from samplers.kernels import jit, philox4x32_words  # noqa: E402
 
 # Multiplies and adds (subtractions included) per ray, counted in the source of
 # raytrace/_kernels.py for a thin lens with the concentric map and a checkerboard:
@@ -62,9 +63,7 @@ def op_time():
 
 def main():
     from raytrace import _kernels, render
-    from raytrace._compiled import compiled_forms, draw_groups
     from raytrace.camera import ThinLensCamera
-    from raytrace.samples import sample_groups
     from raytrace.worlds import world_in_camera
 
     peers = load_local("peers")
@@ -92,18 +91,23 @@ def main():
     spp, rays = 256, 256 * 256 * 256
     render(scene, "uniform", spp, rng=0, engine="numba", workers=1)
     whole = best_of(lambda: render(scene, "uniform", spp, rng=1, engine="numba", workers=1)) / rays
-    groups = sample_groups(scene)
-    forms = compiled_forms("uniform", "shuffled", groups)
-    gen = np.random.default_rng(2)
-    count = 65536 // spp
+    philox_calls(10)
+    calls = 1 << 22
+    per_call = best_of(lambda: philox_calls(calls)) / calls
+    print(f"whole render (uniform, 256 x 256 x 256 spp, one thread, its samples drawn in the "
+          f"kernel): {whole * 1e9:.2f} ns a ray, {bound / whole:.0%} of the bound; of it one "
+          f"Philox4x32-10 call (a ray's four uniforms) {per_call * 1e9:.2f} ns")
 
-    def draw_all():
-        for _ in range(rays // 65536):
-            draw_groups(groups, forms, spp, "shuffled", gen, count)
-    draws = best_of(draw_all) / rays
-    print(f"whole render (uniform, 256 x 256 x 256 spp, one thread): {whole * 1e9:.2f} ns a ray, of "
-          f"which drawing its four uniforms {draws * 1e9:.2f} ns; the kernel's "
-          f"{(whole - draws) * 1e9:.2f} ns reach {bound / (whole - draws):.0%} of the bound")
+
+@jit
+def philox_calls(count):
+    """``count`` Philox4x32-10 calls as the kernel makes them (counter: sample, pixel)."""
+    total = np.uint64(0)
+    key0, key1, zero = np.uint64(0x12345678), np.uint64(0x9ABCDEF0), np.uint64(0)
+    for i in range(count):
+        w0, w1, w2, w3 = philox4x32_words(np.uint64(i & 255), np.uint64(i >> 8), zero, zero, key0, key1)
+        total ^= w0 ^ w1 ^ w2 ^ w3
+    return total
 
 
 if __name__ == "__main__":

@@ -22,7 +22,8 @@ from ._pmj import pmj02
 from ._poisson import poisson
 from ._qmc import halton, sobol
 from ._registry import SamplerInfo, get, info, names, register, unregister
-from ._source import CompiledForm, check_form
+from ._check_form import check_form
+from ._source import CompiledForm
 from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
 from ._streams import bounded, key_words, philox4x32, word_uniforms
 from ._bluenoise import dithered, void_and_cluster

@@ -1,0 +1,56 @@
+"""`check_form`: the plugin authors' check that a sampler's `CompiledForm` is true to it."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._registry import info
+
+
+def check_form(name, *, counts=(1, 2, 7, 16, 64), dims=None, batches=(1, 3), seeds=(0, 1)):
+    """Check that sampler ``name``'s `CompiledForm` draws what its function draws and
+    builds the points it returns, bit for bit; raise ValueError naming the first case
+    that differs.
+
+    For every point count in ``counts`` (each moved up to the next count the sampler
+    takes), dimension in ``dims`` (default: the sampler's own dimensions, or 1, 2 and
+    its default), batch and seed: ``form.points(default_rng(seed), batch, n, dim)``
+    must equal ``function(n, dim, rng=seed, batch=batch)`` (shape, dtype float64 and
+    every value), and the generator must be left where the function leaves it (a form
+    that draws one number more or less changes every later sample of a render). Plugin
+    authors call it in their tests; `samplers.register` does not, as it costs a few
+    renders' time.
+
+    Examples
+    --------
+    >>> check_form("jittered")
+    """
+    entry = info(name)
+    form = entry.compiled
+    if form is None:
+        raise ValueError(f"sampler {name!r} has no CompiledForm to check (register it with compiled=)")
+    if dims is None:
+        dims = entry.dims if entry.dims is not None else sorted({1, 2, entry.default_dim})
+    for n in counts:
+        while not entry.accepts(n):
+            n += 1
+        for dim in dims:
+            for batch in batches:
+                for seed in seeds:
+                    where = f"n={n}, dim={dim}, batch={batch}, seed={seed}"
+                    expected = np.asarray(entry.function(n, dim, rng=seed, batch=batch))
+                    gen = np.random.default_rng(seed)
+                    got = np.asarray(form.points(gen, batch, n, dim))
+                    if got.shape != expected.shape or got.dtype != np.float64:
+                        raise ValueError(f"the form of {name!r} builds {got.dtype} {got.shape} where "
+                                         f"the sampler returns {expected.dtype} {expected.shape} ({where})")
+                    if not np.array_equal(got, expected):
+                        wrong = int(np.count_nonzero(got != expected))
+                        raise ValueError(f"the form of {name!r} builds other points than the sampler: "
+                                         f"{wrong} of {got.size} values differ ({where})")
+                    after = np.random.default_rng(seed)
+                    entry.function(n, dim, rng=after, batch=batch)
+                    if gen.random() != after.random():
+                        raise ValueError(f"the form of {name!r} takes other numbers from the generator "
+                                         f"than the sampler does ({where}): its draw must take "
+                                         "exactly what the sampler takes, in the same order")
