@@ -107,10 +107,10 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         'numpy' traces with array operations (the reference implementation); 'numba'
         with compiled kernels that repeat its arithmetic (same image to 1e-12, tested;
         2-5x the rays per second, `benchmarks/render.py`); 'auto' picks numba for
-        analytic worlds once this process has loaded the kernels, or from 2**23 rays
-        on (where their ~0.55 s load pays for itself). Both see the same camera
-        samples: uniform and jittered are drawn from the render's Philox streams inside
-        the kernel as in numpy; the kernels rebuild the samples of every other sampler
+        analytic worlds once this process has loaded the kernels, or once its renders
+        add up to 2**23 rays (where their ~0.55 s load pays for itself). Both see the
+        same camera samples: uniform, jittered, nrooks and multijitter are drawn from
+        the render's Philox streams inside the kernel as in numpy; the kernels rebuild the samples of every other sampler
         registered with a `samplers.CompiledForm` from its own draws, and trace any
         other sampler's numpy samples.
     region : (x0, y0, x1, y1), optional
