@@ -135,10 +135,27 @@ class StreamPlan:
     time: bool
     patterns: tuple = (False, False)        # (pixel, lens) multi-jittered
     factors: tuple | None = None            # their m x q grid (None: balanced_factors)
+    digits: np.ndarray | None = None        # (spp, 5) Sobol digits: every group Owen-scrambled
 
 
 def _streamed(form):
-    return form.layout == "strata" or form.stream is not None
+    return form.layout in ("strata", "digits") or form.stream is not None
+
+
+def _digits_plan(forms, strategy, groups, spp, columns, has_lens, has_time):
+    """The plan of a 'digits' sampler (sobol-owen): its fixed digits (the draws' first
+    part, which no generator changes) in the kernel's columns, seeds from the streams."""
+    scratch = np.random.default_rng(0)           # only the seeds, discarded, come from it
+    if strategy == "joint":
+        parts = [forms[0].draw(scratch, 1, spp, sum(groups))]
+    else:
+        parts = [form.draw(scratch, 1, spp, dim) for form, dim in zip(forms, groups)]
+    digits, _ = _owen_columns(groups, parts, spp, 1)
+    shuffled = strategy == "shuffled"
+    permute = (has_lens and shuffled and forms[1].permuted,
+               has_time and shuffled and forms[-1].permuted)
+    return StreamPlan(strata_tables({}, spp), columns, permute, has_lens, has_time,
+                      digits=digits)
 
 
 def _patterned(form, dim):
@@ -158,6 +175,11 @@ def stream_plan(sampler, strategy, groups, spp):
     names = group_names(groups)
     columns = tuple(c for name in names for c in _COLUMNS[name])
     has_lens, has_time = "lens" in names, names[-1] == "time"
+    layouts = {form.layout == "digits" for form in forms}
+    if layouts == {True}:
+        return _digits_plan(forms, strategy, groups, spp, columns, has_lens, has_time)
+    if True in layouts:
+        return None                   # digits mixed with other groups: a generator draws
     factors = (spp, 1) if any(form.stream == "nrooks" for form in forms) else None
     if strategy == "joint":
         form = forms[0]
@@ -208,7 +230,7 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
         def trace(pixels, gen=None):
             return _kernels.pixel_means_streams(key, plan.tables, plan.permute, plan.patterns,
                                                 plan.factors, plan.lens, plan.time, pixels,
-                                                *scene_args, spp)
+                                                *scene_args, spp, plan.digits)
         return trace
     forms = compiled_forms(sampler, strategy, groups)
     if forms is None:

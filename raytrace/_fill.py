@@ -15,7 +15,7 @@ from samplers.kernels import stratum_coordinate as _stratum
 from samplers import ONE_MINUS
 
 _WORD = 2.0 ** -32               # samplers._streams.WORD_SCALE
-_U0, _U1 = np.uint64(0), np.uint64(1)
+_U0, _U1, _U4 = np.uint64(0), np.uint64(1), np.uint64(4)
 
 
 @_jit
@@ -125,6 +125,59 @@ def _pair(scratch, row, k, index, patterned, patterns, wa, wb, cells, counts, sc
                                        counts[row + 1], scales[row + 1], jittered)
 
 
+@_jit(inline=True)
+def _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u):
+    """Pixel p's purpose-1 words: its time uniforms into time_u and its lens and time
+    padding permutations (Fisher-Yates) into lens_order[:spp] and time_order[:spp]."""
+    for j in range(spp):
+        w0, w1, w2, _ = _philox(np.uint64(j), p, _U1, _U0, key0, key1)
+        time_u[j] = np.float64(w0) * _WORD
+        lens_order[j] = j
+        time_order[j] = j
+        # keep the draws of step j past spp until the shuffle reads them
+        lens_order[spp + j] = np.int64((w1 * np.uint64(j + 1)) >> np.uint64(32))
+        time_order[spp + j] = np.int64((w2 * np.uint64(j + 1)) >> np.uint64(32))
+    for i in range(spp - 1, 0, -1):
+        if permute_lens:
+            r = lens_order[spp + i]
+            held = lens_order[r]
+            lens_order[r] = lens_order[i]
+            lens_order[i] = held
+        if permute_time:
+            r = time_order[spp + i]
+            held = time_order[r]
+            time_order[r] = time_order[i]
+            time_order[i] = held
+
+
+@_jit
+def fill_owen_streams(first, block, spp, scratch, pixels, key0, key1, digits, lens, has_time,
+                      permute_lens, permute_time, lens_order, time_order, time_u, t_open,
+                      t_close):
+    """Owen-scrambled Sobol groups from the render's streams
+    (`raytrace.streams.owen_stream`, number for number): per pixel its five scramble
+    seeds (purpose 4) and padding orders (purpose 1), then per sample the scrambled
+    digits."""
+    for q_ in range(block):
+        p = np.uint64(pixels[first + q_])
+        if permute_lens or permute_time:
+            _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u)
+        s0, s1, s2, s3 = _philox(_U0, p, _U4, _U0, key0, key1)
+        s4, _, _, _ = _philox(_U1, p, _U4, _U0, key0, key1)
+        for j in range(spp):
+            k = q_ * spp + j
+            scratch[0, k] = _owen(digits[j, 0], s0)
+            scratch[1, k] = _owen(digits[j, 1], s1)
+            if lens:
+                i = lens_order[j] if permute_lens else j
+                scratch[2, k] = _owen(digits[i, 2], s2)
+                scratch[3, k] = _owen(digits[i, 3], s3)
+            scratch[4, k] = t_open
+            if has_time:
+                i = time_order[j] if permute_time else j
+                scratch[4, k] = t_open + _owen(digits[i, 4], s4) * (t_close - t_open)
+
+
 @_jit
 def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
                  scales, lens, has_time, permute_lens, permute_time, lens_order, time_order,
@@ -138,25 +191,7 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
     for q_ in range(block):
         p = np.uint64(pixels[first + q_])
         if has_time or permute_lens or permute_time:
-            for j in range(spp):
-                w0, w1, w2, _ = _philox(np.uint64(j), p, _U1, _U0, key0, key1)
-                time_u[j] = np.float64(w0) * _WORD
-                lens_order[j] = j
-                time_order[j] = j
-                # keep the draws of step j in the order rows until the shuffle reads them
-                lens_order[spp + j] = np.int64((w1 * np.uint64(j + 1)) >> np.uint64(32))
-                time_order[spp + j] = np.int64((w2 * np.uint64(j + 1)) >> np.uint64(32))
-            for i in range(spp - 1, 0, -1):
-                if permute_lens:
-                    r = lens_order[spp + i]
-                    held = lens_order[r]
-                    lens_order[r] = lens_order[i]
-                    lens_order[i] = held
-                if permute_time:
-                    r = time_order[spp + i]
-                    held = time_order[r]
-                    time_order[r] = time_order[i]
-                    time_order[i] = held
+            _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u)
         if patterned_pixel:
             _multijitter_pattern(p, 2, spp, m, q, key0, key1, ints, patterns[0], patterns[1])
         if lens and patterned_lens:

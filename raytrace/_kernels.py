@@ -24,7 +24,8 @@ from samplers import balanced_factors
 from samplers.kernels import available
 
 from ._fill import fill_owen as _fill_owen, fill_samples as _fill_samples
-from ._fill import fill_strata as _fill_strata, fill_streams as _fill_streams
+from ._fill import fill_owen_streams as _fill_owen_streams, fill_strata as _fill_strata
+from ._fill import fill_streams as _fill_streams
 
 APERTURES = {"pinhole": 0, "square": 1, "concentric": 2, "polar": 3}
 _KEEP = 1.0 - DEPTH_TIE          # worlds.shade_rectangles' tie rule
@@ -252,7 +253,7 @@ def _reduce_block(scratch, first, count, spp, out):
         out[first + q] = pairwise_sum(values, q * spp, spp) / spp
 
 
-SOURCE_SAMPLES, SOURCE_STRATA, SOURCE_OWEN, SOURCE_STREAMS = 0, 1, 2, 3
+SOURCE_SAMPLES, SOURCE_STRATA, SOURCE_OWEN, SOURCE_STREAMS, SOURCE_OWEN_STREAMS = 0, 1, 2, 3, 4
 
 
 @_jit
@@ -288,6 +289,10 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
         elif source == SOURCE_OWEN:
             _fill_owen(first, block, spp, scratch, digits, seeds, lens_order, time_order, lens,
                        has_time, t_open, t_close)
+        elif source == SOURCE_OWEN_STREAMS:
+            _fill_owen_streams(first, block, spp, scratch, pixels, key0, key1, digits, lens,
+                               has_time, permute_lens, permute_time, stream_lens, stream_time,
+                               stream_u, t_open, t_close)
         else:
             _fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
                           scales, lens, has_time, permute_lens, permute_time, stream_lens,
@@ -314,7 +319,7 @@ def _run(source, count, spp, pixels, columns, cam, kind, world, rects, backgroun
     no3, no2i = np.zeros((1, 1, 1)), np.zeros((1, 1), dtype=np.int64)
     no2, no1 = np.zeros((1, 1)), np.zeros(1)
     no2u = np.zeros((1, 1), dtype=np.uint64)
-    needs_identity = source != SOURCE_STREAMS and any(o is None for o in orders)
+    needs_identity = source < SOURCE_STREAMS and any(o is None for o in orders)
     if not any(patterns):
         factors = (1, 1)
     elif factors is None:
@@ -366,12 +371,17 @@ def pixel_means_owen(draws, pixels, columns, cam, kind, world, rects, background
 
 
 def pixel_means_streams(key, tables, permute, patterns, factors, lens, has_time, pixels, columns,
-                        cam, kind, world, rects, background, t_open, t_close, spp):
+                        cam, kind, world, rects, background, t_open, t_close, spp, digits=None):
     """Pixel means of uniform, jittered or multi-jittered groups drawn from the render's
     Philox streams (`raytrace.streams`) inside the kernel; ``permute`` (lens, time) says
     which groups padding reorders, ``patterns`` (pixel, lens) which are multi-jittered
-    on the grid ``factors`` (None: `samplers.balanced_factors`)."""
+    on the grid ``factors`` (None: `samplers.balanced_factors`); ``digits`` (spp, 5)
+    make every group Owen-scrambled Sobol with seeds from the streams."""
     jittered, cells, counts, scales = tables
+    if digits is not None:
+        return _run(SOURCE_OWEN_STREAMS, len(pixels), spp, pixels, columns, cam, kind, world,
+                    rects, background, t_open, t_close, lens=lens, has_time=has_time,
+                    digits=digits, key=key, permute=permute)
     return _run(SOURCE_STREAMS, len(pixels), spp, pixels, columns, cam, kind, world, rects,
                 background, t_open, t_close, lens=lens, has_time=has_time, jittered=jittered,
                 cells=cells, counts=counts, scales=scales, key=key, permute=permute,

@@ -109,10 +109,11 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         2-5x the rays per second, `benchmarks/render.py`); 'auto' picks numba for
         analytic worlds once this process has loaded the kernels, or once its renders
         add up to 2**23 rays (where their ~0.55 s load pays for itself). Both see the
-        same camera samples: uniform, jittered, nrooks and multijitter are drawn from
-        the render's Philox streams inside the kernel as in numpy; the kernels rebuild the samples of every other sampler
-        registered with a `samplers.CompiledForm` from its own draws, and trace any
-        other sampler's numpy samples.
+        same camera samples: uniform, jittered, nrooks, multijitter and sobol-owen are
+        drawn from the render's Philox streams inside the kernel as in numpy; the
+        kernels rebuild the samples of every other sampler registered with a
+        `samplers.CompiledForm` from its own draws, and trace any other sampler's
+        numpy samples.
     region : (x0, y0, x1, y1), optional
         Render only the window of columns x0 .. x1 - 1 and rows y0 .. y1 - 1; its
         pixels are those of the whole render, bit for bit.
@@ -175,7 +176,7 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
                 image[pixels] = kernel(pixels)
                 return
             samples = stream_samples(key, pixels, spp, plan.tables, plan.columns, plan.permute,
-                                     plan.patterns, plan.factors)
+                                     plan.patterns, plan.factors, plan.digits)
             values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, None,
                                   samples=samples)
             image[pixels] = values.mean(axis=1)

@@ -7,7 +7,8 @@ nothing but the key and the pixel: not on the chunk it falls in, the thread that
 traces it, the engine, or which window of the image is rendered (`render(region=)`).
 
 Samplers whose `samplers.CompiledForm` has the 'strata' layout (uniform, jittered) or
-a 'multijitter' or 'nrooks' stream are drawn this way in full, inside the compiled kernel as
+the 'digits' layout (sobol-owen) or a 'multijitter' or 'nrooks' stream are drawn this
+way in full, inside the compiled kernel as
 here in numpy:
 
 - purpose 0, words 0-3: the uniforms of the pixel x, pixel y, lens u and lens v
@@ -15,7 +16,9 @@ here in numpy:
 - purpose 1, word 0: the time uniform of sample j; words 1 and 2 at sample i: the
   Fisher-Yates draws at step i of the lens and of the time padding permutation;
 - purposes 2 and 3: a multi-jittered (or N-rooks) pixel and lens pattern
-  (`multijitter_stream`).
+  (`multijitter_stream`);
+- purpose 4: the Owen scramble seeds of a 'digits' sampler (sobol-owen), one a column
+  (`scramble_seeds`); its Sobol digits are fixed, shared by every pixel.
 
 A stratified group's coordinate of sample j is ``(u_j + cell) / count`` with its cell
 in C order of the group's grid (`samplers.jittered` places point i in cell i); the lens
@@ -35,9 +38,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from samplers import ONE_MINUS, balanced_factors, bounded, key_words, philox4x32, word_uniforms
+from samplers import (ONE_MINUS, balanced_factors, bounded, key_words, nested_uniform_scramble,
+                      philox4x32, word_uniforms)
 
 PURPOSE_COORDINATES, PURPOSE_EXTRA, PURPOSE_PIXEL_PATTERN, PURPOSE_LENS_PATTERN = 0, 1, 2, 3
+#: Owen scramble seeds: words 0-3 of sample 0 for columns 0-3, word 0 of sample 1 for column 4
+PURPOSE_SEEDS = 4
 #: the largest tile of the numpy-drawn samplers, in pixels (consecutive flat indices)
 TILE_MAX = 4096
 # rays a tile holds at most (beyond one pixel's spp): a render's chunk, so a numpy
@@ -116,8 +122,33 @@ def multijitter_stream(key, pixels, spp, purpose, factors=None):
     return np.minimum(points, ONE_MINUS)
 
 
+def scramble_seeds(key, pixels):
+    """(P, 5) uint32 Owen scramble seeds of ``pixels``, one per kernel column."""
+    k0, k1 = key_words(key)
+    where = np.asarray(pixels, dtype=np.uint64)
+    first = philox4x32(0, where, PURPOSE_SEEDS, 0, k0, k1)
+    second = philox4x32(1, where, PURPOSE_SEEDS, 0, k0, k1)
+    return np.stack([*first, second[0]], axis=1).astype(np.uint32)
+
+
+def owen_stream(key, pixels, spp, digits, columns_used, orders):
+    """(P, spp, d) Owen-scrambled Sobol samples: column c of sample j is
+    ``nested_uniform_scramble(digits[i, c], seed_c)`` with i = j, or the lens or time
+    padding order's entry j (``orders`` (lens, time), (P, spp))."""
+    seeds = scramble_seeds(key, pixels)
+    rows = np.arange(spp)[None, :]
+    out = np.empty((len(pixels), spp, len(columns_used)))
+    for k, column in enumerate(columns_used):
+        index = orders[0] if column in (2, 3) else orders[1] if column == 4 else rows
+        base = np.asarray(digits[:, column], dtype=np.uint32)[index]
+        scrambled = nested_uniform_scramble(np.broadcast_to(base, (len(pixels), spp)),
+                                            seeds[:, column:column + 1])
+        out[..., k] = np.minimum(word_uniforms(scrambled), ONE_MINUS)
+    return out
+
+
 def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(False, False),
-                   factors=None):
+                   factors=None, digits=None):
     """(P, spp, d) camera samples of ``pixels`` from the render's streams, the kernel's
     five columns (pixel x, y, lens u, v, time) restricted to ``columns_used``.
 
@@ -125,13 +156,16 @@ def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(Fa
     counts (5,), scales (5,)); ``permute`` says whether the lens and the time group
     are reordered by their padding permutations (strategy 'shuffled'); ``patterns``
     whether the pixel and the lens group are multi-jittered (`multijitter_stream`, on
-    the grid ``factors``) rather than stratified by the tables."""
+    the grid ``factors``) rather than stratified by the tables; ``digits`` (spp, 5), when
+    given, make every group Owen-scrambled Sobol (`owen_stream`)."""
     stratified, cells, counts, _ = tables
     coords = _words(key, pixels, spp, PURPOSE_COORDINATES)
     extra = _words(key, pixels, spp, PURPOSE_EXTRA) if 4 in columns_used else None
     identity = np.tile(np.arange(spp), (len(pixels), 1))
     lens_order = stream_orders(key, pixels, spp, 1) if permute[0] else identity
     time_order = stream_orders(key, pixels, spp, 2) if permute[1] else identity
+    if digits is not None:
+        return owen_stream(key, pixels, spp, digits, columns_used, (lens_order, time_order))
     rows = np.arange(len(pixels))[:, None]
     drawn = {}
     if patterns[0]:

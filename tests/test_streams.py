@@ -105,21 +105,23 @@ def _stream_patterns(spp, key, sampler, pixels=64):
 
     plan = stream_plan(sampler, "shuffled", (2, 2), spp)
     return stream_samples(key, np.arange(pixels), spp, plan.tables, plan.columns, plan.permute,
-                          plan.patterns)
+                          plan.patterns, plan.factors, plan.digits)
 
 
-@pytest.mark.parametrize("sampler", ["jittered", "multijitter", "nrooks"])
+@pytest.mark.parametrize("sampler", ["jittered", "multijitter", "nrooks", "sobol-owen"])
 @pytest.mark.parametrize("spp", [12, 16, 64])
 def test_the_audit_finds_the_stream_patterns_keep_their_claims_independent_and_uniform(sampler, spp):
     """The audit's own checks on what the streams make: each group of each pixel keeps
     its sampler's registered claims (jittered: one point per cell; multijitter: that and
-    Latin; nrooks: Latin), pixels one apart are independent replicates, and the 4D samples are uniform."""
+    Latin; nrooks: Latin; sobol-owen: a (0, m, 2)-net, Latin at powers of two, scrambled), pixels one apart are independent replicates, and the 4D samples are uniform."""
     from analysis.audit import audit_points
 
     patterns = _stream_patterns(spp, 2026, sampler)
     claims = samplers.info(sampler).claims
     for group in ((0, 1), (2, 3)):
-        report = audit_points(patterns[..., list(group)], name="streams", claims=claims)
+        # padding reorders the lens points on purpose: their prefixes are no longer nets
+        kept = claims if group == (0, 1) else {k: v for k, v in claims.items() if k != "progressive"}
+        report = audit_points(patterns[..., list(group)], name="streams", claims=kept)
         checked = [c for c in report["claims"] if c["holds"] is not None]
         assert checked and all(c["holds"] for c in checked), report["claims"]
         assert "grid" not in claims or report["grid"]["one_per_cell"]
@@ -143,7 +145,7 @@ def test_a_multijittered_stream_pattern_is_jittered_and_latin_at_every_count():
 
 def test_the_numpy_and_compiled_engines_draw_the_same_stream_samples():
     scene = raytrace.scene.variant("motion", resolution=[16, 8])
-    for sampler in ("uniform", "jittered", "multijitter", "nrooks"):
+    for sampler in ("uniform", "jittered", "multijitter", "nrooks", "sobol-owen"):
         for strategy in raytrace.STRATEGIES:
             if sampler == "multijitter" and strategy == "joint":
                 continue                  # 2D only: the scene draws 3 dimensions
