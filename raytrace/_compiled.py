@@ -145,12 +145,17 @@ def _streamed(form):
 def _digits_plan(forms, strategy, groups, spp, columns, has_lens, has_time):
     """The plan of a 'digits' sampler (sobol-owen): its fixed digits (the draws' first
     part, which no generator changes) in the kernel's columns, seeds from the streams."""
-    scratch = np.random.default_rng(0)           # only the seeds, discarded, come from it
-    if strategy == "joint":
-        parts = [forms[0].draw(scratch, 1, spp, sum(groups))]
-    else:
-        parts = [form.draw(scratch, 1, spp, dim) for form, dim in zip(forms, groups)]
-    digits, _ = _owen_columns(groups, parts, spp, 1)
+    def digits_of(seed):               # only the seeds, discarded, come from the generator
+        scratch = np.random.default_rng(seed)
+        if strategy == "joint":
+            parts = [forms[0].draw(scratch, 1, spp, sum(groups))]
+        else:
+            parts = [form.draw(scratch, 1, spp, dim) for form, dim in zip(forms, groups)]
+        return _owen_columns(groups, parts, spp, 1)[0]
+
+    digits = digits_of(0)
+    if not np.array_equal(digits, digits_of(1)):
+        return None                   # digits that a generator changes: it draws them
     shuffled = strategy == "shuffled"
     permute = (has_lens and shuffled and forms[1].permuted,
                has_time and shuffled and forms[-1].permuted)
@@ -168,7 +173,8 @@ def _nrooks_1d(spp, dim):
 
 def stream_plan(sampler, strategy, groups, spp):
     """The `StreamPlan` of a render whose every group's form is drawn from streams
-    ('strata' layouts: uniform, jittered; the 'multijitter' stream), else None."""
+    ('strata' layouts: uniform, jittered; 'digits': sobol-owen; the 'multijitter' and
+    'nrooks' streams), else None: a generator per tile draws it."""
     forms = compiled_forms(sampler, strategy, groups)
     if forms is None or not all(_streamed(form) for form in forms):
         return None

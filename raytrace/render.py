@@ -198,7 +198,8 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         # numpy and the kernels release the GIL, so threads share the cores.
         with ThreadPoolExecutor(max_workers=workers) as pool:
             list(pool.map(render_chunk, jobs))
-    return image.reshape(rows, columns)[y0:y1, x0:x1]
+    # a window is returned as its own array, not a view into the whole image's buffer
+    return np.ascontiguousarray(image.reshape(rows, columns)[y0:y1, x0:x1])
 
 
 def _check_region(region, columns, rows):
