@@ -200,3 +200,32 @@ def test_bad_regions_are_refused_naming_the_image():
             raytrace.render(scene, "uniform", 1, region=region)
     with pytest.raises(TypeError, match="four integers"):
         raytrace.render(scene, "uniform", 1, region=(0, 0, 8))
+
+
+def _pair_frequencies(perms, n):
+    """(perm(0), perm(1)) counts over the n (n - 1) ordered pairs, relative to uniform."""
+    counts = np.bincount(perms[:, 0] * n + perms[:, 1], minlength=n * n).reshape(n, n)
+    off = counts[~np.eye(n, dtype=bool)]
+    return off / (len(perms) / (n * (n - 1)))
+
+
+def test_kenslers_hashed_permutation_is_not_uniform_and_the_streams_are():
+    """What docs/samplers.md says of cmj's permutation, measured: uniform one-point
+    marginals, far from uniform pairs (at n = 4 only 8 of 24 permutations occur), while
+    the render's Fisher-Yates over Philox words is uniform in pairs too."""
+    from samplers._cmj import permute
+
+    count = 200_000
+    patterns = np.arange(1, count + 1, dtype=np.uint32)[None, :] * np.uint32(0x9E3779B1)
+    for n, (low, high) in {4: (0.0, 3.0), 16: (0.10, 2.75)}.items():
+        perms = np.stack([permute(np.full((1, count), i, dtype=np.uint32), n, patterns)[0]
+                          for i in range(n)], axis=1).astype(np.intp)
+        marginals = np.stack([np.bincount(perms[:, i], minlength=n) for i in range(n)])
+        assert np.allclose(marginals / count * n, 1.0, atol=0.02)
+        pairs = _pair_frequencies(perms, n)
+        assert pairs.min() <= low + 0.02 and pairs.max() >= high - 0.05, (n, pairs.min(), pairs.max())
+        if n == 4:
+            assert len({tuple(p) for p in perms}) == 8
+        ours = _pair_frequencies(stream_orders(99, np.arange(count), n, 1), n)
+        assert stats.chisquare(ours * (count / (n * (n - 1)))).pvalue > 1e-4
+        assert 0.8 < ours.min() and ours.max() < 1.2          # 833 a pair at n = 16: SE 3.5 %
