@@ -34,7 +34,12 @@ def interrupt_when(args, ready, cwd, timeout=120):
         time.sleep(0.05)
     assert process.poll() is None, "the command ended before it could be interrupted"
     os.killpg(process.pid, signal.SIGINT)
-    out, err = process.communicate(timeout=60)
+    try:
+        out, err = process.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        os.killpg(process.pid, signal.SIGKILL)      # a hung run must not outlive the test
+        process.communicate()
+        raise
     return process.returncode, out, err
 
 
