@@ -1,6 +1,9 @@
 """The renderer's compiled path: which engine, and what the kernels are fed.
 
-A sampler registered with a `samplers.CompiledForm` is asked for its draws (the very
+A sampler whose form the render's counter-based streams can make (`stream_plan`:
+uniform, jittered, nrooks, multijitter, sobol-owen) is drawn inside the kernel from
+the render's key (`raytrace.streams`). Any other sampler registered with a
+`samplers.CompiledForm` is asked, tile by tile, for its draws (the very
 numbers its numpy function would take from the generator, in the same order, group
 by group as `samplers.stratified_groups` pads them) and the kernels rebuild its
 samples from them: per sample for the 'strata' and 'digits' layouts (uniform,

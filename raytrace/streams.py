@@ -8,8 +8,7 @@ traces it, the engine, or which window of the image is rendered (`render(region=
 
 Samplers whose `samplers.CompiledForm` has the 'strata' layout (uniform, jittered) or
 the 'digits' layout (sobol-owen) or a 'multijitter' or 'nrooks' stream are drawn this
-way in full, inside the compiled kernel as
-here in numpy:
+way in full, inside the compiled kernel as here in numpy:
 
 - purpose 0, words 0-3: the uniforms of the pixel x, pixel y, lens u and lens v
   coordinates of sample j;
