@@ -94,6 +94,14 @@ def main():
     philox_calls(10)
     calls = 1 << 22
     per_call = best_of(lambda: philox_calls(calls)) / calls
+    from samplers import philox4x32
+
+    block = np.arange(1 << 16, dtype=np.uint64)
+    numpy_call = best_of(lambda: philox4x32(block, 7, 0, 0, 1, 2)) / len(block)
+    gen = np.random.default_rng(0)
+    pcg64 = best_of(lambda: gen.random(4 * len(block))) / len(block)
+    print(f"the numpy engine's Philox4x32-10: {numpy_call * 1e9:.1f} ns a call of four words "
+          f"(2^16 calls at once), numpy's PCG64 {pcg64 * 1e9:.1f} ns for four float64")
     print(f"whole render (uniform, 256 x 256 x 256 spp, one thread, its samples drawn in the "
           f"kernel): {whole * 1e9:.2f} ns a ray, {bound / whole:.0%} of the bound; of it one "
           f"Philox4x32-10 call (a ray's four uniforms) {per_call * 1e9:.2f} ns")

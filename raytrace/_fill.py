@@ -112,20 +112,6 @@ def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, out_x, out_y):
 
 
 @_jit(inline=True)
-def _pair(scratch, row, k, index, patterned, patterns, wa, wb, cells, counts, scales, jittered):
-    """Scratch rows ``row`` and ``row + 1`` of sample k: point ``index`` of a multi-jittered
-    group's pattern, or a stratified group's cell ``index`` jittered by the words wa, wb."""
-    if patterned:
-        scratch[row, k] = patterns[row, index]
-        scratch[row + 1, k] = patterns[row + 1, index]
-    else:
-        scratch[row, k] = _stratum(np.float64(wa) * _WORD, cells[row, index], counts[row],
-                                   scales[row], jittered)
-        scratch[row + 1, k] = _stratum(np.float64(wb) * _WORD, cells[row + 1, index],
-                                       counts[row + 1], scales[row + 1], jittered)
-
-
-@_jit(inline=True)
 def _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u):
     """Pixel p's purpose-1 words: its time uniforms into time_u and its lens and time
     padding permutations (Fisher-Yates) into lens_order[:spp] and time_order[:spp]."""
@@ -137,17 +123,10 @@ def _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_or
         # keep the draws of step j past spp until the shuffle reads them
         lens_order[spp + j] = np.int64((w1 * np.uint64(j + 1)) >> np.uint64(32))
         time_order[spp + j] = np.int64((w2 * np.uint64(j + 1)) >> np.uint64(32))
-    for i in range(spp - 1, 0, -1):
-        if permute_lens:
-            r = lens_order[spp + i]
-            held = lens_order[r]
-            lens_order[r] = lens_order[i]
-            lens_order[i] = held
-        if permute_time:
-            r = time_order[spp + i]
-            held = time_order[r]
-            time_order[r] = time_order[i]
-            time_order[i] = held
+    if permute_lens:
+        _shuffle(lens_order[:spp], lens_order[spp:], 0, spp)
+    if permute_time:
+        _shuffle(time_order[:spp], time_order[spp:], 0, spp)
 
 
 @_jit
@@ -201,10 +180,22 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
             w0, w1, w2, w3 = _U0, _U0, _U0, _U0
             if stratified_words:
                 w0, w1, w2, w3 = _philox(np.uint64(j), p, _U0, _U0, key0, key1)
-            _pair(scratch, 0, k, j, patterned_pixel, patterns, w0, w1, cells, counts, scales, jittered)
+            # written out for both groups: an inlined helper for the pair made this loop
+            # three times slower (72.7 against 23.8 M rays/s, uniform, 16 spp, fresh caches)
+            if patterned_pixel:
+                scratch[0, k] = patterns[0, j]
+                scratch[1, k] = patterns[1, j]
+            else:
+                scratch[0, k] = _stratum(np.float64(w0) * _WORD, cells[0, j], counts[0], scales[0], jittered)
+                scratch[1, k] = _stratum(np.float64(w1) * _WORD, cells[1, j], counts[1], scales[1], jittered)
             if lens:
                 i = lens_order[j] if permute_lens else j
-                _pair(scratch, 2, k, i, patterned_lens, patterns, w2, w3, cells, counts, scales, jittered)
+                if patterned_lens:
+                    scratch[2, k] = patterns[2, i]
+                    scratch[3, k] = patterns[3, i]
+                else:
+                    scratch[2, k] = _stratum(np.float64(w2) * _WORD, cells[2, i], counts[2], scales[2], jittered)
+                    scratch[3, k] = _stratum(np.float64(w3) * _WORD, cells[3, i], counts[3], scales[3], jittered)
             scratch[4, k] = t_open
             if has_time:
                 i = time_order[j] if permute_time else j

@@ -158,11 +158,11 @@ def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(Fa
     the grid ``factors``) rather than stratified by the tables; ``digits`` (spp, 5), when
     given, make every group Owen-scrambled Sobol (`owen_stream`)."""
     stratified, cells, counts, _ = tables
-    coords = _words(key, pixels, spp, PURPOSE_COORDINATES)
-    extra = _words(key, pixels, spp, PURPOSE_EXTRA) if 4 in columns_used else None
+    # purpose 1 once, for the time uniforms and both padding permutations
+    extra = _words(key, pixels, spp, PURPOSE_EXTRA) if 4 in columns_used or any(permute) else None
     identity = np.tile(np.arange(spp), (len(pixels), 1))
-    lens_order = stream_orders(key, pixels, spp, 1) if permute[0] else identity
-    time_order = stream_orders(key, pixels, spp, 2) if permute[1] else identity
+    lens_order = fisher_yates(extra[1]) if permute[0] else identity
+    time_order = fisher_yates(extra[2]) if permute[1] else identity
     if digits is not None:
         return owen_stream(key, pixels, spp, digits, columns_used, (lens_order, time_order))
     rows = np.arange(len(pixels))[:, None]
@@ -172,13 +172,15 @@ def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(Fa
     if patterns[1] and 2 in columns_used:
         drawn[2] = multijitter_stream(key, pixels, spp, PURPOSE_LENS_PATTERN, factors)[rows, lens_order]
     out = np.empty((len(pixels), spp, len(columns_used)))
+    coords = None
     for k, column in enumerate(columns_used):
         group = 0 if column < 2 else 2 if column < 4 else 4
         if group in drawn:
             out[..., k] = drawn[group][..., column - group]
             continue
-        words = coords[column] if column < 4 else extra[0]
-        u = word_uniforms(words)
+        if column < 4 and coords is None:             # purpose 0 only where a group uses it
+            coords = _words(key, pixels, spp, PURPOSE_COORDINATES)
+        u = word_uniforms(coords[column] if column < 4 else extra[0])
         if stratified:
             order = lens_order if column in (2, 3) else time_order if column == 4 else identity
             # numpy divides where the kernel may multiply by an exact reciprocal: the

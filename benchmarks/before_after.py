@@ -1,0 +1,97 @@
+"""Two checkouts of samplab side by side: error tables and rays per second, like for like.
+
+Each tree runs in its own process (its packages first on sys.path), the speed rounds
+alternating which tree goes first, so that both see the same machine:
+
+- errors: `analysis.table.error_table` on rect-defocus and checker-tilted, uniform,
+  jittered, multijitter and sobol-owen at 4 and 16 spp, 48 trials, seed 0; the table
+  gives each RMSE with its standard error and their difference in standard errors;
+- speed: 256 x 256 renders of the peer scenes (compiled engine, default workers),
+  uniform, jittered, nrooks and multijitter at 16 and 256 spp; best of 3 renders per
+  round, 3 rounds, best over the rounds.
+
+Run, for example, against the commit before issue 26:
+    git worktree add /tmp/before 6ead29a
+    python benchmarks/before_after.py /tmp/before        # the after tree: this checkout
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+ERRORS = r'''
+import json, sys
+sys.path.insert(0, sys.argv[1])
+from analysis.table import error_table
+out = {}
+for scene in ["rect-defocus", "checker-tilted"]:
+    r = error_table(scene, ["uniform", "jittered", "multijitter", "sobol-owen"], [4, 16], 48,
+                    seed=0, progress=False)
+    out[scene] = [(row["sampler"], row["spp"], row["rmse"], row["rmse_se"]) for row in r["rows"]]
+print(json.dumps(out))
+'''
+
+SPEED = r'''
+import json, sys, time
+sys.path.insert(0, sys.argv[1])
+import raytrace
+out = {}
+for scene in ["checker-horizon", "rect-lens"]:
+    path = sys.argv[2] + f"/benchmarks/peer_scenes/{scene}.toml"
+    for sampler in ["uniform", "jittered", "nrooks", "multijitter"]:
+        for spp in (16, 256):
+            raytrace.render(path, sampler, spp, rng=0, engine="numba")
+            best = 1e9
+            for r in range(3):
+                t = time.perf_counter()
+                raytrace.render(path, sampler, spp, rng=r + 1, engine="numba")
+                best = min(best, time.perf_counter() - t)
+            out[f"{scene}|{sampler}|{spp}"] = 256 * 256 * spp / best / 1e6
+print(json.dumps(out))
+'''
+
+
+def run_in(tree, script):
+    done = subprocess.run([sys.executable, "-c", script, str(tree), str(ROOT)], capture_output=True,
+                          text=True, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("before", type=Path, help="the checkout to compare against")
+    parser.add_argument("after", type=Path, nargs="?", default=ROOT, help="default: this checkout")
+    parser.add_argument("--rounds", type=int, default=3)
+    args = parser.parse_args(argv)
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from peers import cpu_name
+
+    print(f"# before {args.before} against after {args.after}, {cpu_name()}\n")
+    before, after = run_in(args.before, ERRORS), run_in(args.after, ERRORS)
+    print("| scene | sampler | spp | RMSE before | RMSE after | difference / SE |")
+    print("|---|---|---|---|---|---|")
+    for scene in before:
+        for (name, spp, r0, e0), (_, _, r1, e1) in zip(before[scene], after[scene]):
+            print(f"| {scene} | {name} | {spp} | {r0:.5f} ± {e0:.5f} | {r1:.5f} ± {e1:.5f} | "
+                  f"{(r1 - r0) / (e0 ** 2 + e1 ** 2) ** 0.5:+.1f} |")
+    speeds = {"before": [], "after": []}
+    for round_ in range(args.rounds):
+        order = [("before", args.before), ("after", args.after)]
+        for which, tree in order if round_ % 2 == 0 else order[::-1]:
+            speeds[which].append(run_in(tree, SPEED))
+    print("\n| scene | sampler | spp | before (M rays/s) | after (M rays/s) | after / before |")
+    print("|---|---|---|---|---|---|")
+    for key in speeds["before"][0]:
+        b, a = (max(d[key] for d in speeds[w]) for w in ("before", "after"))
+        scene, sampler, spp = key.split("|")
+        print(f"| {scene} | {sampler} | {spp} | {b:.1f} | {a:.1f} | {a / b:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
