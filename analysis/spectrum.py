@@ -128,10 +128,10 @@ def mean_periodogram(sampler, n, trials, k_max, *, rng=None, dims=(0, 1), dim=No
     import samplers
     from samplers import as_generator, check_int
 
-    fn = sampler if callable(sampler) else samplers.get(sampler)
+    fn = samplers.resolve(sampler)
     trials, k_max = check_int(trials, "trials"), _check_k_max(k_max)
     if dim is None:
-        default = 2 if callable(sampler) else samplers.info(sampler).default_dim
+        default = fn.default_dim
         dim = max(default, max(dims) + 1)
     gen = as_generator(rng)
     total = np.zeros((2 * k_max + 1, 2 * k_max + 1))

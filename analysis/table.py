@@ -14,7 +14,6 @@ import numpy as np
 DEFAULT_SCENE = "checker-tilted"
 DEFAULT_SPP = (16,)
 DEFAULT_TRIALS = 16
-SLOW_SAMPLERS = ("poisson",)          # serial generators: only when asked for by name
 STRATEGIES = ("shuffled", "joint", "identity", "adaptive")
 ADAPTIVE = {"four-corners": "four-corners", "variance": "variance-adaptive"}
 
@@ -54,7 +53,7 @@ def applicable_samplers(scene, spps, strategy, left_out=None):
 
     names = []
     for name in samplers.names():
-        if name in SLOW_SAMPLERS:
+        if samplers.info(name).serial:          # only when asked for by name
             if left_out is not None:
                 left_out.append({"sampler": name, "reason": "serial (slow); name it in "
                                  "samplers= (--samplers) to include it"})

@@ -7,8 +7,9 @@ alternating which tree goes first, so that both see the same machine:
   jittered, multijitter and sobol-owen at 4 and 16 spp, 48 trials, seed 0; the table
   gives each RMSE with its standard error and their difference in standard errors;
 - speed: 256 x 256 renders of the peer scenes (compiled engine, default workers),
-  uniform, jittered, nrooks and multijitter at 16 and 256 spp; best of 3 renders per
-  round, 3 rounds, best over the rounds.
+  uniform, jittered, nrooks and multijitter (or ``--samplers``; screen samplers with
+  strategy joint) at 16 and 256 spp; best of 3 renders per round, 3 rounds, best over
+  the rounds.
 
 Run, for example, against the commit before issue 26:
     git worktree add /tmp/before 6ead29a
@@ -44,21 +45,22 @@ import raytrace
 out = {}
 for scene in ["checker-horizon", "rect-lens"]:
     path = sys.argv[2] + f"/benchmarks/peer_scenes/{scene}.toml"
-    for sampler in ["uniform", "jittered", "nrooks", "multijitter"]:
+    for sampler in sys.argv[3].split(","):
+        strategy = "joint" if sampler in ("zsobol", "zsobol-joint", "dithered") else "shuffled"
         for spp in (16, 256):
-            raytrace.render(path, sampler, spp, rng=0, engine="numba")
+            raytrace.render(path, sampler, spp, rng=0, engine="numba", strategy=strategy)
             best = 1e9
             for r in range(3):
                 t = time.perf_counter()
-                raytrace.render(path, sampler, spp, rng=r + 1, engine="numba")
+                raytrace.render(path, sampler, spp, rng=r + 1, engine="numba", strategy=strategy)
                 best = min(best, time.perf_counter() - t)
             out[f"{scene}|{sampler}|{spp}"] = 256 * 256 * spp / best / 1e6
 print(json.dumps(out))
 '''
 
 
-def run_in(tree, script):
-    done = subprocess.run([sys.executable, "-c", script, str(tree), str(ROOT)], capture_output=True,
+def run_in(tree, script, *extra):
+    done = subprocess.run([sys.executable, "-c", script, str(tree), str(ROOT), *extra], capture_output=True,
                           text=True, check=True)
     return json.loads(done.stdout.strip().splitlines()[-1])
 
@@ -68,14 +70,19 @@ def main(argv=None):
     parser.add_argument("before", type=Path, help="the checkout to compare against")
     parser.add_argument("after", type=Path, nargs="?", default=ROOT, help="default: this checkout")
     parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--samplers", default="uniform,jittered,nrooks,multijitter",
+                        help="samplers of the speed rounds (screen samplers render joint)")
+    parser.add_argument("--skip-errors", action="store_true", help="only the speed rounds")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from peers import cpu_name
 
     print(f"# before {args.before} against after {args.after}, {cpu_name()}\n")
-    before, after = run_in(args.before, ERRORS), run_in(args.after, ERRORS)
-    print("| scene | sampler | spp | RMSE before | RMSE after | difference / SE |")
-    print("|---|---|---|---|---|---|")
+    before, after = ({}, {}) if args.skip_errors else (run_in(args.before, ERRORS),
+                                                         run_in(args.after, ERRORS))
+    if before:
+        print("| scene | sampler | spp | RMSE before | RMSE after | difference / SE |")
+        print("|---|---|---|---|---|---|")
     for scene in before:
         for (name, spp, r0, e0), (_, _, r1, e1) in zip(before[scene], after[scene]):
             print(f"| {scene} | {name} | {spp} | {r0:.5f} ± {e0:.5f} | {r1:.5f} ± {e1:.5f} | "
@@ -84,7 +91,7 @@ def main(argv=None):
     for round_ in range(args.rounds):
         order = [("before", args.before), ("after", args.after)]
         for which, tree in order if round_ % 2 == 0 else order[::-1]:
-            speeds[which].append(run_in(tree, SPEED))
+            speeds[which].append(run_in(tree, SPEED, args.samplers))
     print("\n| scene | sampler | spp | before (M rays/s) | after (M rays/s) | after / before |")
     print("|---|---|---|---|---|---|")
     for key in speeds["before"][0]:

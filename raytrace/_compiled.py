@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from samplers import info, random_orders
+from samplers import padding_draws, resolve
 
 from .samples import camera_samples, group_samplers, sample_groups
 
@@ -80,31 +80,24 @@ def group_names(groups):
 
 def compiled_forms(sampler, strategy, groups):
     """The `CompiledForm` of each group (one for 'joint'), or None when a group's
-    sampler has none and numpy must draw the samples."""
-    if callable(sampler):
-        return None
+    sampler (a `samplers.SamplerInfo`) has none and numpy must draw the samples."""
     if strategy == "joint":
-        dims = info(sampler).dims
-        if dims is not None and sum(groups) not in dims:
+        if not sampler.takes_dim(sum(groups)):
             return None                 # numpy's sampler call gives the error
-        names = [sampler]
+        entries = [sampler]
     else:
-        names = group_samplers(sampler, groups)
-    forms = tuple(info(name).compiled for name in names)
+        entries = group_samplers(sampler, groups)
+    forms = tuple(entry.compiled for entry in entries)
     return None if any(form is None for form in forms) else forms
 
 
 def draw_groups(groups, forms, spp, strategy, gen, count):
     """Each group's draws and its padding order (None: not permuted), in the order in
-    which `samplers.stratified_groups` calls the generator."""
-    drawn = []
-    for index, (dim, form) in enumerate(zip(groups, forms)):
-        draws = form.draw(gen, count, spp, dim)
-        order = None
-        if strategy == "shuffled" and index > 0 and form.permuted:
-            order = random_orders(gen, count, spp, compiled=True)
-        drawn.append((draws, order))
-    return drawn
+    which `samplers.stratified_groups` calls the generator (`samplers.padding_draws`)."""
+    draws = [lambda gen, count, n, dim, form=form: form.draw(gen, count, n, dim) for form in forms]
+    permuted = [form.permuted for form in forms]
+    return [(part, order) for _, part, order in
+            padding_draws(gen, count, spp, groups, draws, permuted, strategy, compiled=True)]
 
 
 def _owen_columns(groups, parts, spp, count):
@@ -242,6 +235,17 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
                                                 *scene_args, spp, plan.digits)
         return trace
     forms = compiled_forms(sampler, strategy, groups)
+    if forms is not None and forms[0].layout == "screen":
+        # the image's draws once, from its one seed, as every numpy chunk draws them
+        dim, form = sum(groups), forms[0]
+        draws = form.draw(np.random.default_rng(screen_seed), None, spp, dim)
+        resolution = (camera.columns, camera.rows)
+
+        def trace(pixels, gen=None):
+            where = np.stack([pixels % camera.columns, pixels // camera.columns], axis=1)
+            samples = form.build(draws, spp, dim, len(pixels), where, resolution)
+            return _kernels.pixel_means(samples, pixels, *scene_args, time_index)
+        return trace
     if forms is None:
         def trace(pixels, gen):
             samples = camera_samples(scene, sampler, spp, strategy, gen, len(pixels), pixels,

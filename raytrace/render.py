@@ -7,11 +7,11 @@ import os
 
 import numpy as np
 
-from samplers import as_generator, check_int, check_memory, get, info
+from samplers import as_generator, check_int, check_memory, resolve
 
 from ._compiled import NUMBA_MIN_RAYS, choose_engine, kernel_tracer, kernels_loaded, stream_plan
 from .camera import ThinLensCamera
-from .samples import camera_samples, check_screen_strategy, is_screen, sample_groups
+from .samples import camera_samples, check_screen_strategy, sample_groups
 from .worlds import shade, world_in_camera
 
 STRATEGIES = ("shuffled", "joint", "identity")
@@ -40,6 +40,7 @@ def trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, gen, scre
     a mesh world, which is traced in world space. ``samples`` (P, spp, d), when given,
     are traced instead of drawing the sampler's from ``gen``.
     """
+    sampler = resolve(sampler)
     groups = sample_groups(scene)
     has_lens, has_time = len(groups) > 1 and groups[1] == 2, groups[-1] == 1
     t_open, t_close = scene.camera.shutter
@@ -62,18 +63,14 @@ def trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, gen, scre
 
 
 def check_render_args(sampler, spp, strategy):
+    """(SamplerInfo, spp) of a render's arguments, checked."""
+    sampler = resolve(sampler)
     spp = check_int(spp, "spp")
     if strategy not in STRATEGIES:
         raise ValueError(f"strategy must be one of {STRATEGIES}, got {strategy!r}")
     check_screen_strategy(sampler, strategy)
-    if not callable(sampler) and not info(sampler).accepts(spp):
-        try:                                   # the sampler's own words for its sizes
-            get(sampler)(spp, info(sampler).default_dim, rng=0)
-            reason = ""
-        except ValueError as exc:
-            reason = f": {exc}"
-        raise ValueError(f"spp={spp} is not a sample count sampler {sampler!r} takes{reason}")
-    return spp
+    sampler.check_spp(spp)
+    return sampler, spp
 
 
 def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, world=None,
@@ -84,8 +81,8 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     ----------
     scene : Scene or str
         A scene or a built-in scene name / scene file.
-    sampler : str or callable, optional
-        A name from `samplers.names`.
+    sampler : str, callable or SamplerInfo, optional
+        A name from `samplers.names` (or anything `samplers.resolve` takes).
     spp : int, optional
         Samples per pixel, ``>= 1``.
     strategy : {'shuffled', 'joint', 'identity'}, optional
@@ -136,7 +133,7 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     from .streams import render_key, stream_samples, tile_generator, tile_pixels
 
     scene = load_scene(scene)
-    spp = check_render_args(sampler, spp, strategy)
+    sampler, spp = check_render_args(sampler, spp, strategy)
     chunk_rays = check_int(chunk_rays, "chunk_rays")
     workers = os.cpu_count() or 1 if workers is None else check_int(workers, "workers")
     camera = ThinLensCamera(scene.camera)
@@ -146,14 +143,14 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
                  f"a render at spp = {spp} ({workers} chunks of at least {spp} rays in flight)")
     gen = as_generator(rng)
     # a screen sampler draws every chunk from the image's one seed
-    screen_seed = int(gen.integers(0, 2**63)) if is_screen(sampler) else None
+    screen_seed = int(gen.integers(0, 2**63)) if sampler.screen else None
     key = render_key(gen)
     world = world_in_camera(scene.world if world is None else world, camera)
     total = columns * rows
     x0, y0, x1, y1 = window
     wanted = (np.arange(y0, y1)[:, None] * columns + np.arange(x0, x1)[None, :]).ravel()
     groups = sample_groups(scene)
-    plan = None if callable(sampler) else stream_plan(sampler, strategy, groups, spp)
+    plan = stream_plan(sampler, strategy, groups, spp)
     kernel = None
     if choose_engine(engine, world, len(wanted) * spp) == "numba":
         kernel = kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed, plan, key)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from samplers import get, info, stratified_groups
+from samplers import resolve, stratified_groups
 
 
 def sample_groups(scene) -> tuple[int, ...]:
@@ -25,44 +25,37 @@ def sample_groups(scene) -> tuple[int, ...]:
     return tuple(groups)
 
 
-def is_screen(sampler):
-    """Whether ``sampler`` correlates pixels on purpose (`SamplerInfo.screen`)."""
-    return not callable(sampler) and info(sampler).screen
-
-
 def check_screen_strategy(sampler, strategy):
     """A screen sampler draws every dimension at once: ValueError unless 'joint'."""
-    if is_screen(sampler) and strategy != "joint":
-        raise ValueError(f"sampler {sampler!r} lays one sequence over the screen and draws "
+    if sampler.screen and strategy != "joint":
+        raise ValueError(f"sampler {sampler.name!r} lays one sequence over the screen and draws "
                          f"every dimension at once: use strategy='joint', got {strategy!r}")
 
 
 def camera_samples(scene, sampler, spp, strategy, gen, pixels, where=None, screen_seed=None):
     """(pixels, spp, sum(groups)) samples in [0, 1): pixel, then lens, then time.
 
-    ``pixels`` is the number of pixels; a screen sampler (`is_screen`) also takes
-    ``where``, their flat indices (default: the first ``pixels``), and ``screen_seed``,
-    the image's one seed, and draws every dimension at once (strategy 'joint')."""
+    ``sampler`` is a `samplers.SamplerInfo` (`samplers.resolve`); ``pixels`` is the
+    number of pixels; a screen sampler also takes ``where``, their flat indices
+    (default: the first ``pixels``), and ``screen_seed``, the image's one seed, and
+    draws every dimension at once (strategy 'joint')."""
+    sampler = resolve(sampler)
     groups = sample_groups(scene)
-    if is_screen(sampler):
+    if sampler.screen:
         check_screen_strategy(sampler, strategy)
         columns, rows = scene.camera.resolution
         where = np.arange(pixels) if where is None else np.asarray(where)
-        return get(sampler)(spp, sum(groups), rng=np.random.default_rng(screen_seed), batch=pixels,
-                            pixels=np.stack([where % columns, where // columns], axis=1),
-                            resolution=(columns, rows))
+        return sampler(spp, sum(groups), rng=np.random.default_rng(screen_seed), batch=pixels,
+                       pixels=np.stack([where % columns, where // columns], axis=1),
+                       resolution=(columns, rows))
     if strategy == "joint":
-        fn = sampler if callable(sampler) else get(sampler)
-        return fn(spp, sum(groups), rng=gen, batch=pixels)
+        return sampler(spp, sum(groups), rng=gen, batch=pixels)
     pairing = "identity" if strategy == "identity" else "shuffled"
     return stratified_groups(spp, groups, sampler=group_samplers(sampler, groups), rng=gen,
                              pairing=pairing, batch=pixels)
 
 
 def group_samplers(sampler, groups):
-    """One sampler per group; a 2D-only sampler (nqueens, multijitter, cmj) draws the
-    1D time group as 1D jittered, which is also its own 1D projection."""
-    if callable(sampler):
-        return [sampler] * len(groups)
-    dims = info(sampler).dims
-    return [sampler if dims is None or g in dims else "jittered" for g in groups]
+    """One `samplers.SamplerInfo` per group; a 2D-only sampler (nqueens, multijitter,
+    cmj) draws the 1D time group as 1D jittered, which is also its own 1D projection."""
+    return [sampler if sampler.takes_dim(g) else resolve("jittered") for g in groups]

@@ -2,7 +2,8 @@
 
 Every sampler is ``f(n, dim=2, *, rng=None, batch=None) -> ndarray`` of shape
 ``(n, dim)`` or ``(batch, n, dim)``, float64 in [0, 1); `get` and `names` use the
-command-line names. A registered sampler may carry a `CompiledForm` (its draws and
+command-line names, and `resolve` the one `SamplerInfo` (function, facts, claims,
+forms) that consumers work from, given a name, a callable or one. A registered sampler may carry a `CompiledForm` (its draws and
 the compiled routine that builds points from them; `samplers.kernels` holds the
 built-in ones), which compiled consumers use instead of its name. `check_int`,
 `check_batch` and `as_generator` are the validation every sampler applies, public for
@@ -13,7 +14,7 @@ generator a renderer draws its samples from as pure functions of their index.
 from ._cmj import cmj
 from ._disk import DISK_MAPS, concentric_map, disk_map, naive_map, polar_map
 from ._factor import balanced_factors
-from ._groups import PAIRINGS, random_orders, stratified_groups
+from ._groups import PAIRINGS, padding_draws, random_orders, stratified_groups
 from ._integers import fair_integers, modulo_counts
 from ._nqueens import nqueens, nqueens_base
 from ._oa import bose_array, oa, oa_jittered
@@ -21,7 +22,8 @@ from ._owen import nested_uniform_scramble, sobol_owen
 from ._pmj import pmj02
 from ._poisson import poisson
 from ._qmc import halton, sobol
-from ._registry import SamplerInfo, get, info, names, register, unregister
+from ._registry import SamplerInfo, get, info, names, register, resolve, unregister
+from . import _builtin  # noqa: F401  (registers the built-in samplers)
 from ._check_form import check_form
 from ._source import CompiledForm
 from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
@@ -35,6 +37,6 @@ __all__ = [
     "available_memory", "balanced_factors", "bounded", "check_batch", "check_form", "check_int", "check_memory", "cmj", "concentric_map", "disk_map",
     "fair_integers", "get", "grid4d", "halton", "info", "jittered", "key_words", "modulo_counts",
     "multijitter", "naive_map", "names", "nqueens", "nqueens_base",
-    "nested_uniform_scramble", "nrooks", "oa", "oa_jittered", "bose_array", "philox4x32", "pmj02", "poisson", "polar_map", "random_orders",
-    "register", "sobol", "sobol_owen", "stratified_groups", "uniform", "unregister", "word_uniforms", "zsobol", "zsobol_joint",
+    "nested_uniform_scramble", "nrooks", "oa", "padding_draws", "oa_jittered", "bose_array", "philox4x32", "pmj02", "poisson", "polar_map", "random_orders",
+    "register", "resolve", "sobol", "sobol_owen", "stratified_groups", "uniform", "unregister", "word_uniforms", "zsobol", "zsobol_joint",
 ]

@@ -8,6 +8,7 @@ from functools import lru_cache
 import numpy as np
 
 from ._owen import sobol_owen
+from ._source import CompiledForm
 from ._validate import ONE_MINUS, as_generator, check_batch, check_int, check_pixels
 
 MASK_SIDE = 64
@@ -108,13 +109,8 @@ def dithered(n, dim=2, *, rng=None, batch=None, pixels=None, resolution=None):
     """
     n, dim, batch = check_int(n, "n"), check_int(dim, "dim"), check_batch(batch)
     count = batch or 1
-    if pixels is None:
-        index = np.arange(count)
-        pixels = np.stack([index % MASK_SIDE, index // MASK_SIDE], axis=1)
-    pixels = check_pixels(pixels, count)
-    gen = as_generator(rng)
-    base = sobol_owen(n, dim, rng=gen)                                    # (n, dim), shared
-    offsets = gen.integers(0, MASK_SIDE, size=(dim, 2))
+    pixels = _dithered_pixels(count, pixels)
+    base, offsets = _dithered_draws(rng, n, dim)
     shifts = np.empty((count, dim))
     for d in range(dim):
         mask = void_and_cluster(MASK_SIDE, seed=d)
@@ -122,3 +118,29 @@ def dithered(n, dim=2, *, rng=None, batch=None, pixels=None, resolution=None):
                             (pixels[:, 0] + offsets[d, 0]) % MASK_SIDE]
     points = np.minimum((base[None, :, :] + shifts[:, None, :]) % 1.0, ONE_MINUS)
     return points if batch else points[0]
+
+
+def _dithered_pixels(count, pixels):
+    if pixels is None:                            # row by row on a 64-wide tile
+        index = np.arange(count)
+        pixels = np.stack([index % MASK_SIDE, index // MASK_SIDE], axis=1)
+    return check_pixels(pixels, count)
+
+
+def _dithered_draws(gen, n, dim):
+    """The image's draws: its one Owen-Sobol pattern (n, dim), then the masks' offsets."""
+    gen = as_generator(gen)
+    base = sobol_owen(n, dim, rng=gen)
+    return base, gen.integers(0, MASK_SIDE, size=(dim, 2))
+
+
+def _dithered_build(draws, n, dim, count, pixels=None, resolution=None):
+    from .kernels import dithered_points
+
+    base, offsets = draws
+    masks = np.stack([void_and_cluster(MASK_SIDE, seed=d) for d in range(dim)])
+    return dithered_points(base, offsets, masks, _dithered_pixels(count, pixels))
+
+
+DITHERED_FORM = CompiledForm(lambda gen, count, n, dim: _dithered_draws(gen, n, dim),
+                             _dithered_build, layout="screen")

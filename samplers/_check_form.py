@@ -16,7 +16,8 @@ def check_form(name, *, counts=(1, 2, 7, 16, 64), dims=None, batches=(1, 3), see
     takes), dimension in ``dims`` (default: the sampler's own dimensions, or 1, 2 and
     its default), batch and seed: ``form.points(default_rng(seed), batch, n, dim)``
     must equal ``function(n, dim, rng=seed, batch=batch)`` (shape, dtype float64 and
-    every value), and the generator must be left where the function leaves it (a form
+    every value; a 'screen' form's pixels and resolution are passed to both), and the
+    generator must be left where the function leaves it (a form
     that draws one number more or less changes every later sample of a render). Plugin
     authors call it in their tests; `samplers.register` does not, as it costs a few
     renders' time.
@@ -38,9 +39,12 @@ def check_form(name, *, counts=(1, 2, 7, 16, 64), dims=None, batches=(1, 3), see
             for batch in batches:
                 for seed in seeds:
                     where = f"n={n}, dim={dim}, batch={batch}, seed={seed}"
-                    expected = np.asarray(entry.function(n, dim, rng=seed, batch=batch))
+                    screen = _screen_case(form, batch, seed)
+                    if screen:
+                        where += f", pixels={screen['pixels'].tolist()}, resolution={screen['resolution']}"
+                    expected = np.asarray(entry.function(n, dim, rng=seed, batch=batch, **screen))
                     gen = np.random.default_rng(seed)
-                    got = np.asarray(form.points(gen, batch, n, dim))
+                    got = np.asarray(form.points(gen, batch, n, dim, **screen))
                     if got.shape != expected.shape or got.dtype != np.float64:
                         raise ValueError(f"the form of {name!r} builds {got.dtype} {got.shape} where "
                                          f"the sampler returns {expected.dtype} {expected.shape} ({where})")
@@ -49,8 +53,19 @@ def check_form(name, *, counts=(1, 2, 7, 16, 64), dims=None, batches=(1, 3), see
                         raise ValueError(f"the form of {name!r} builds other points than the sampler: "
                                          f"{wrong} of {got.size} values differ ({where})")
                     after = np.random.default_rng(seed)
-                    entry.function(n, dim, rng=after, batch=batch)
+                    entry.function(n, dim, rng=after, batch=batch, **screen)
                     if gen.random() != after.random():
                         raise ValueError(f"the form of {name!r} takes other numbers from the generator "
                                          f"than the sampler does ({where}): its draw must take "
                                          "exactly what the sampler takes, in the same order")
+
+
+def _screen_case(form, batch, seed):
+    """A screen form's pixels and resolution: ``batch`` distinct pixels of a 13 x 6
+    image (odd sizes, so the Morton tile is not the image), chosen by ``seed``."""
+    if form.layout != "screen":
+        return {}
+    resolution = (13, 6)
+    flat = np.random.default_rng(seed).choice(resolution[0] * resolution[1], size=batch, replace=False)
+    return {"pixels": np.stack([flat % resolution[0], flat // resolution[0]], axis=1),
+            "resolution": resolution}

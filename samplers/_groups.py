@@ -5,21 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from ._permutations import compiled_decode, permutation_draws, permutations_from_draws
-from ._stratified import uniform
+from ._registry import resolve
 from ._validate import as_generator, check_batch, check_int
 
 PAIRINGS = ("shuffled", "identity")
-
-
-def _resolve(sampler):
-    """(function, whether padding permutes its group): a permutation of independent
-    uniform points is independent uniform points, so `uniform` (and any sampler whose
-    `CompiledForm` says ``permuted=False``) skips it and its draws."""
-    if callable(sampler):
-        return sampler, sampler is not uniform
-    from ._registry import info
-    entry = info(sampler)
-    return entry.function, entry.compiled is None or entry.compiled.permuted
 
 
 def random_orders(gen, count, n, *, compiled=False):
@@ -87,20 +76,38 @@ def stratified_groups(n, groups, *, sampler="jittered", rng=None, pairing="shuff
         if len(per_group) != len(groups):
             raise ValueError(f"sampler must be one sampler or one per group ({len(groups)}), "
                              f"got {len(per_group)}")
-    per_group = [_resolve(s) for s in per_group]
+    per_group = [resolve(s) for s in per_group]
     gen = as_generator(rng)
     count = batch or 1
     points = np.empty((count, n, sum(groups)))
+    draws = [lambda gen, count, n, dim, fn=entry.function: fn(n, dim, rng=gen, batch=count)
+             for entry in per_group]
+    permuted = [entry.permuted for entry in per_group]
     offset = 0
-    for index, (dim, (fn, permuted)) in enumerate(zip(groups, per_group)):
-        part = fn(n, dim, rng=gen, batch=count)
-        if pairing == "shuffled" and index > 0 and permuted:
+    for dim, part, order in padding_draws(gen, count, n, groups, draws, permuted, pairing):
+        if order is not None:
             # Shuffle a contiguous copy in place: permuting a broadcast view returns a
             # Fortran-ordered array that makes everything after it several times slower.
-            order = random_orders(gen, count, n)
-            # one flat gather (np.take) is ~5x faster than take_along_axis here
+            # One flat gather (np.take) is ~5x faster than take_along_axis here.
             order += (n * np.arange(count))[:, None]
             part = np.take(part.reshape(count * n, dim), order.ravel(), axis=0).reshape(count, n, dim)
         points[..., offset:offset + dim] = part
         offset += dim
     return points[0] if batch is None else points
+
+
+def padding_draws(gen, count, n, groups, draws, permuted, pairing="shuffled", *, compiled=False):
+    """Each group's draws and padding order, in the one order padding calls ``gen``.
+
+    Yields ``(dim, draws[i](gen, count, n, dim), order)`` for group i: ``order`` the
+    (count, n) permutations (`random_orders`) that reorder groups after the first when
+    ``pairing`` is 'shuffled' and ``permuted[i]``, else None. `stratified_groups` (the
+    sampler functions) and the renderer's compiled path (the `CompiledForm` draws) both
+    draw through it, so the two see the same numbers from one generator.
+    """
+    for index, dim in enumerate(groups):
+        part = draws[index](gen, count, n, dim)
+        order = None
+        if pairing == "shuffled" and index > 0 and permuted[index]:
+            order = random_orders(gen, count, n, compiled=compiled)
+        yield dim, part, order

@@ -16,11 +16,11 @@ from ._validate import as_generator, check_batch, check_int, finish
 _TWO32 = 2.0**32
 
 
-# scipy's direction numbers for the first 32 dimensions and 24 bits (n up to 2**24),
+# scipy's direction numbers for the first 32 dimensions and 32 bits (n up to 2**32),
 # shipped so that a render need not import scipy.stats (~0.5 s); made once by
-# scipy_direction_numbers(32, 24) and tested equal to it
+# scipy_direction_numbers(32, 32) and tested equal to it
 _TABLE = Path(__file__).with_name("data") / "sobol_directions.npy"
-_TABLE_DIMS, _TABLE_BITS = 32, 24
+_TABLE_DIMS, _TABLE_BITS = 32, 32
 
 
 @lru_cache(maxsize=None)
@@ -43,11 +43,27 @@ def scipy_direction_numbers(dim: int, bits: int) -> np.ndarray:
     """scipy's first ``bits`` Sobol direction numbers per dimension, uint32 (dim, bits).
 
     scipy emits points in Gray-code order, x_j = XOR of v_k over the set bits of
-    gray(j) = j ^ (j >> 1), so v_k is its point number 2**(k+1) - 1.
+    gray(j) = j ^ (j >> 1), so v_k is its point number 2**(k+1) - 1. Reading them off
+    the points takes 2**bits points (4 GiB at 28 bits, what a 16384-wide zsobol render
+    asks for), so they come from the engine's table of them (its ``_sv``), checked
+    against its first 2**min(bits, 12) points; where that table is missing or differs,
+    from the points up to 24 bits, and a ValueError beyond.
     """
     from scipy.stats import qmc  # scipy.stats costs ~0.5 s: loaded only when used
 
     engine = qmc.Sobol(dim, scramble=False, bits=32)
+    table = np.asarray(getattr(engine, "_sv", np.zeros((0, 0))))
+    check = min(bits, 12)
+    if table.shape[0] == dim and table.shape[1] >= bits:
+        direction = table[:, :bits].astype(np.uint32)
+        points = (engine.random_base2(check) * _TWO32).astype(np.uint32)
+        if np.array_equal(points[2 ** np.arange(1, check + 1) - 1].T, direction[:, :check]):
+            direction.setflags(write=False)
+            return direction
+        engine.reset()
+    if bits > 24:
+        raise ValueError(f"Sobol direction numbers beyond 24 bits need scipy's table of them "
+                         f"(Sobol._sv), which this scipy lacks; {bits} bits asked for")
     points = engine.random_base2(bits)
     direction = (points[2 ** np.arange(1, bits + 1) - 1] * _TWO32).astype(np.uint32).T
     direction.setflags(write=False)

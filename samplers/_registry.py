@@ -1,4 +1,5 @@
-"""Sampler registry: CLI names to functions, with what each is and where it is from."""
+"""Sampler registry: names to sampler objects, each with its function, facts, claims
+and compiled form (`samplers._builtin` registers the built-in ones)."""
 
 from __future__ import annotations
 
@@ -6,23 +7,20 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Callable
 
-from ._cmj import CMJ_FORM, cmj
-from ._nqueens import NQUEENS_FORM, nqueens
-from ._oa import OA_FORM, OA_JITTERED_FORM, oa, oa_accepts, oa_jittered
-from ._owen import SOBOL_OWEN_FORM, sobol_owen
-from ._pmj import PMJ02_FORM, pmj02
-from ._poisson import poisson
-from ._qmc import HALTON_FORM, SOBOL_FORM, halton, sobol
 from ._source import CompiledForm
-from ._bluenoise import dithered
-from ._zsobol import zsobol, zsobol_accepts, zsobol_joint
-from ._stratified import (JITTERED_FORM, MULTIJITTER_FORM, NROOKS_FORM, UNIFORM_FORM, grid4d, jittered,
-                          multijitter, nrooks, uniform)
+
+
+DEFAULT_CLAIMS = ("replicates_independent", "in_unit_cube", "unbiased", "projections_even")
 
 
 @dataclass(frozen=True)
 class SamplerInfo:
-    """A registered sampler and its facts.
+    """A sampler: its function and every fact the consumers need, resolved once.
+
+    `resolve` returns one for a registered name, ``module:function``,
+    ``path/to/file.py:function``, an entry point's name or a bare callable, and every
+    public entry (render, table, audit, spectra, ...) calls it once; calling the object
+    calls its function, so it stands wherever a sampler function does.
 
     ``dims`` is the tuple of allowed dimensions (``None``: any); ``unbiased`` says
     whether every point is uniformly distributed, so pixel estimates are unbiased;
@@ -37,13 +35,16 @@ class SamplerInfo:
     'grid' ('balanced': one point per cell of `balanced_factors`; 'pairs': of an s x s
     grid in every pair of dimensions). A ``screen`` sampler correlates pixels on
     purpose: the renderer calls it with ``pixels=`` (column, row) per pattern,
-    ``resolution=`` and one seed for the whole image.
+    ``resolution=`` and one seed for the whole image. A ``serial`` sampler makes its
+    patterns one at a time (poisson's dart throwing): tables leave it out unless it is
+    named, and figures draw fewer of its patterns. ``registered`` is False for a bare
+    callable that `resolve` wrapped.
     """
 
     name: str
-    function: object
-    summary: str
-    reference: str
+    function: Callable
+    summary: str = ""
+    reference: str = ""
     default_dim: int = 2
     dims: tuple[int, ...] | None = None
     unbiased: bool = True
@@ -51,18 +52,74 @@ class SamplerInfo:
     sizes: Callable[[int], bool] | None = None
     claims: dict = field(default_factory=dict)
     screen: bool = False
+    serial: bool = False
+    registered: bool = True
+
+    def __call__(self, *args, **keywords):
+        """``function(*args, **keywords)``: the sampler's points."""
+        return self.function(*args, **keywords)
+
+    def __reduce__(self):
+        # a registered sampler travels to worker processes by name (its size predicate
+        # may be a lambda, which pickle refuses)
+        if self.registered and _REGISTRY.get(self.name) is self:
+            return info, (self.name,)
+        return super().__reduce__()
 
     def accepts(self, n: int) -> bool:
         """Whether the sampler takes ``n`` points (an int >= 1)."""
         return n >= 1 and (self.sizes is None or bool(self.sizes(n)))
 
+    def takes_dim(self, dim: int) -> bool:
+        """Whether the sampler draws ``dim``-dimensional points (`dims`)."""
+        return self.dims is None or dim in self.dims
+
+    @property
+    def permuted(self) -> bool:
+        """Whether padding reorders this sampler's group by a random permutation: not
+        for independent uniform points (`CompiledForm.permuted`), whose permutation
+        changes nothing in distribution and whose draws are skipped."""
+        return self.compiled is None or self.compiled.permuted
+
+    def check_spp(self, n, what="spp"):
+        """ValueError unless the sampler takes ``n`` points, in its own words."""
+        if self.accepts(n):
+            return
+        try:
+            self.function(n, self.default_dim, rng=0)
+            reason = ""
+        except ValueError as exc:
+            reason = f": {exc}"
+        raise ValueError(f"{what}={n} is not a sample count sampler {self.name!r} takes{reason}")
+
 
 _REGISTRY: dict[str, SamplerInfo] = {}
 
 
+def _facts(name, function, summary, reference, default_dim, dims, unbiased, compiled, sizes,
+           claims, screen, serial, registered=True):
+    if not isinstance(name, str) or not name or any(c.isspace() or c == "," for c in name):
+        raise ValueError(f"name must be a non-empty string without spaces or commas, got {name!r}")
+    if not callable(function):
+        raise TypeError(f"function must be callable, got {function!r}")
+    if sizes is not None and not callable(sizes):
+        raise TypeError(f"sizes must be a predicate of n or None, got {sizes!r}")
+    if compiled is not None and not isinstance(compiled, CompiledForm):
+        raise TypeError(f"compiled must be a samplers.CompiledForm or None, got {compiled!r}")
+    if claims is not None and not isinstance(claims, dict):
+        raise TypeError(f"claims must be a dict or None, got {claims!r}")
+    defaults = dict.fromkeys(DEFAULT_CLAIMS, True)
+    defaults["unbiased"] = bool(unbiased)
+    return SamplerInfo(name, function, summary, reference, default_dim,
+                       None if dims is None else tuple(dims), bool(unbiased), compiled, sizes,
+                       {**defaults, **(claims or {})}, bool(screen), bool(serial), registered)
+
+
 def register(name, function, *, summary="", reference="", default_dim=2, dims=None,
-             unbiased=True, compiled=None, sizes=None, claims=None, screen=False, replace=False):
-    """Register ``function(n, dim=2, *, rng=None, batch=None)`` under ``name``.
+             unbiased=True, compiled=None, sizes=None, claims=None, screen=False, serial=False,
+             replace=False):
+    """Register ``function(n, dim=2, *, rng=None, batch=None)`` under ``name``, with
+    every fact of it (see `SamplerInfo`); returns its `SamplerInfo`.
 
     ``compiled``, a `CompiledForm`, lets compiled consumers (the renderer's numba
     engine) build the sampler's points from its own draws without knowing its name.
@@ -73,26 +130,48 @@ def register(name, function, *, summary="", reference="", default_dim=2, dims=No
     >>> def centred(n, dim=2, *, rng=None, batch=None):
     ...     shape = (n, dim) if batch is None else (batch, n, dim)
     ...     return np.full(shape, 0.5)
-    >>> register("centred", centred, summary="every point at the centre", unbiased=False)
+    >>> register("centred", centred, summary="every point at the centre", unbiased=False).name
+    'centred'
     >>> get("centred")(2).tolist()
     [[0.5, 0.5], [0.5, 0.5]]
     >>> unregister("centred")
     """
-    if not isinstance(name, str) or not name or any(c.isspace() or c == "," for c in name):
-        raise ValueError(f"name must be a non-empty string without spaces or commas, got {name!r}")
-    if not callable(function):
-        raise TypeError(f"function must be callable, got {function!r}")
-    if sizes is not None and not callable(sizes):
-        raise TypeError(f"sizes must be a predicate of n or None, got {sizes!r}")
-    if compiled is not None and not isinstance(compiled, CompiledForm):
-        raise TypeError(f"compiled must be a samplers.CompiledForm or None, got {compiled!r}")
+    entry = _facts(name, function, summary, reference, default_dim, dims, unbiased, compiled,
+                   sizes, claims, screen, serial)
     if name in _REGISTRY and not replace:
         raise ValueError(f"a sampler named {name!r} is already registered; pass replace=True")
-    defaults = {"replicates_independent": True, "in_unit_cube": True, "unbiased": unbiased,
-                "projections_even": True}
-    _REGISTRY[name] = SamplerInfo(name, function, summary, reference, default_dim,
-                                  None if dims is None else tuple(dims), unbiased, compiled, sizes,
-                                  {**defaults, **(claims or {})}, bool(screen))
+    _REGISTRY[name] = entry
+    return entry
+
+
+def resolve(sampler) -> SamplerInfo:
+    """The `SamplerInfo` of ``sampler``: itself, a name `info` knows, or a callable.
+
+    A callable that is a registered sampler's function resolves to that sampler (so
+    ``samplers.jittered`` carries jittered's facts); any other callable with the
+    sampler signature to an unregistered `SamplerInfo` with the default facts (unbiased,
+    any dimension, every n, no compiled form) and no claims beyond the defaults.
+
+    Examples
+    --------
+    >>> import samplers
+    >>> resolve(samplers.jittered).name, resolve("nrooks").claims["latin"]
+    ('jittered', True)
+    """
+    if isinstance(sampler, SamplerInfo):
+        return sampler
+    if isinstance(sampler, str):
+        return info(sampler)
+    if callable(sampler):
+        for entry in _REGISTRY.values():
+            if entry.function is sampler:
+                return entry
+        name = getattr(sampler, "__name__", None) or type(sampler).__name__
+        summary = ((getattr(sampler, "__doc__", None) or "").strip().splitlines() or [""])[0]
+        return _facts(name if name.isidentifier() else "sampler", sampler, summary, "", 2, None,
+                      True, None, None, None, False, False, registered=False)
+    raise TypeError(f"sampler must be a name from samplers.names(), 'module:function', "
+                    f"'path/to/file.py:function' or a callable, got {sampler!r}")
 
 
 def unregister(name):
@@ -178,72 +257,3 @@ def names() -> list[str]:
     """Names of the registered samplers, in registration order, then those of
     installed packages (entry-point group ``samplab.samplers``) not yet loaded."""
     return list(_REGISTRY) + [name for name in _entry_points() if name not in _REGISTRY]
-
-
-# every built-in per-pixel sampler but poisson (compiled dart throwing from one seed per
-# pattern, samplers._poisson: it could carry a 'points' form; none yet); the screen
-# samplers are drawn by numpy
-_FORMS = {"uniform": UNIFORM_FORM, "jittered": JITTERED_FORM, "nrooks": NROOKS_FORM,
-          "nqueens": NQUEENS_FORM, "multijitter": MULTIJITTER_FORM, "cmj": CMJ_FORM,
-          "grid4d": JITTERED_FORM, "sobol": SOBOL_FORM, "sobol-owen": SOBOL_OWEN_FORM,
-          "pmj02": PMJ02_FORM, "halton": HALTON_FORM, "oa": OA_FORM, "oa-jittered": OA_JITTERED_FORM}
-_SCREEN = {"zsobol", "zsobol-joint", "dithered"}
-_NET = {"latin": "power-of-two", "t_value": 0, "progressive": True, "rmse_class": "net"}
-_STRATIFIED = {"rmse_class": "stratified"}
-_JITTERED = {**_STRATIFIED, "grid": "balanced"}
-_CLAIMS = {"uniform": {"rmse_class": "white"}, "jittered": _JITTERED, "grid4d": _JITTERED,
-           "nrooks": {"latin": True}, "nqueens": {"latin": True},
-           "multijitter": {"latin": True, **_JITTERED}, "cmj": {"latin": True, "grid": "balanced"},
-           "oa": {"latin": True, "grid": "pairs", **_STRATIFIED},
-           "oa-jittered": {"grid": "pairs", **_STRATIFIED}, "halton": _STRATIFIED,
-           "sobol": {**_NET, "randomization": "affine"},
-           "sobol-owen": {**_NET, "randomization": "owen"},
-           "pmj02": {**_NET, "randomization": "owen"},
-           "zsobol": {"latin": "power-of-two", "t_value": 0, "randomization": "owen"},
-           "zsobol-joint": {"latin": "power-of-two", "t_value": 0, "randomization": "owen"}}
-_SIZES = {"nqueens": lambda n: n not in (2, 3), "oa": oa_accepts, "oa-jittered": oa_accepts,
-          "zsobol": zsobol_accepts, "zsobol-joint": zsobol_accepts}
-_BUILTIN = [
-    ("uniform", uniform, "independent uniform points", "-", 2, None, True),
-    ("jittered", jittered, "one point per cell of the most even grid (a x b, closest to square)",
-     "Cook 1986", 2, None, True),
-    ("nrooks", nrooks, "Latin hypercube: one point per 1/n interval in every dimension",
-     "McKay, Beckman, Conover 1979; Shirley 1991", 2, None, True),
-    ("nqueens", nqueens, "N-rooks avoiding shared diagonals, every cell equally likely",
-     "Shirley 1991 (lecture); Polya 1918", 2, (2,), True),
-    ("multijitter", multijitter, "jittered and N-rooks at once, independently shuffled",
-     "Chiu, Shirley, Wang 1994", 2, (2,), True),
-    ("cmj", cmj, "correlated multi-jittered, hashed permutations",
-     "Kensler 2013", 2, (2,), True),
-    ("grid4d", grid4d, "full stratification in dim dimensions (16 = 2x2x2x2 in 4D)",
-     "Cook 1986 (stratified in 4D)", 4, None, True),
-    ("sobol", sobol, "scrambled Sobol (linear matrix scramble + digital shift, scipy)",
-     "Sobol' 1967; Matousek 1998", 2, None, True),
-    ("sobol-owen", sobol_owen, "Sobol with hash-based nested uniform (Owen) scrambling",
-     "Burley 2020; Vegdahl 2021; Owen 1995", 2, None, True),
-    ("pmj02", pmj02, "progressive multi-jittered (0,2): every 2^k prefix a (0,k,2)-net",
-     "Christensen, Kensler, Kilpatrick 2018; Helmer et al. 2021", 2, (2,), True),
-    ("halton", halton, "scrambled Halton (random digit permutations, scipy)",
-     "Halton 1960; Owen 2017", 2, None, True),
-    ("oa", oa, "orthogonal array (Bose, strength 2): every 2D projection s x s jittered, "
-     "every 1D projection N-rooks; n = s^2, s a prime power",
-     "Jarosz, Enayet, Kensler, Kilpatrick, Christensen 2019; Bose 1939", 2, None, True),
-    ("oa-jittered", oa_jittered, "orthogonal array, jittered variant: every 2D projection "
-     "s x s jittered; n = s^2", "Jarosz et al. 2019", 2, None, True),
-    ("zsobol", zsobol, "Z-order Owen-scrambled Sobol over the screen: neighbouring pixels "
-     "take neighbouring blocks, error as blue noise (render with strategy joint)",
-     "Ahmed, Wonka 2020; pbrt-v4 ZSobolSampler", 2, None, True),
-    ("zsobol-joint", zsobol_joint, "Z-order Sobol from one sequence in all dimensions: "
-     "a pixel's points a block of joint Sobol (render with strategy joint)",
-     "Ahmed, Wonka 2020", 2, None, True),
-    ("dithered", dithered, "one Owen-Sobol pattern per image, shifted per pixel by "
-     "void-and-cluster blue-noise masks (render with strategy joint)",
-     "Georgiev, Fajardo 2016; Ulichney 1993", 2, None, True),
-    ("poisson", poisson, "Poisson-disk blue noise (Bridson's dart throwing, compiled), "
-     "exactly n points",
-     "Cook 1986; Bridson 2007", 2, None, False),
-]
-for _args in _BUILTIN:
-    register(_args[0], _args[1], summary=_args[2], reference=_args[3], default_dim=_args[4],
-             dims=_args[5], unbiased=_args[6], compiled=_FORMS.get(_args[0]),
-             sizes=_SIZES.get(_args[0]), claims=_CLAIMS.get(_args[0]), screen=_args[0] in _SCREEN)

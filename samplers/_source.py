@@ -15,7 +15,7 @@ from typing import Callable
 
 import numpy as np
 
-LAYOUTS = ("points", "strata", "digits")
+LAYOUTS = ("points", "strata", "digits", "screen")
 STREAMS = (None, "multijitter", "nrooks")
 
 
@@ -38,7 +38,12 @@ class CompiledForm:
         ``grid(n, dim)`` (``grid`` None: the uniform itself), computable per sample
         by `samplers.kernels.stratum_coordinate`; 'digits', ``draws`` are
         ``(digits (n, dim), seeds (count, dim))`` 32-bit Sobol digits and Owen scramble
-        seeds, a coordinate being `samplers.kernels.owen_coordinate` (digit, seed).
+        seeds, a coordinate being `samplers.kernels.owen_coordinate` (digit, seed);
+        'screen', a screen sampler's: ``draw(gen, count, n, dim)`` takes the image's
+        numbers (once an image, from its one seed), and ``build(draws, n, dim, count,
+        pixels, resolution)`` makes the patterns of ``count`` pixels at (column, row)
+        ``pixels`` of an image of ``resolution``, those the sampler returns when called
+        with ``pixels=`` and ``resolution=``.
     grid : callable, optional
         For 'strata': ``grid(n, dim) -> tuple`` of cells per dimension.
     permuted : bool
@@ -71,7 +76,11 @@ class CompiledForm:
         if self.layout == "strata" and self.grid is not None and not callable(self.grid):
             raise TypeError(f"grid must be callable or None, got {self.grid!r}")
 
-    def points(self, gen, count, n, dim) -> np.ndarray:
-        """``build(draw(gen, count, n, dim), n, dim)``: (count, n, dim) float64."""
-        return self.build(self.draw(gen, count, n, dim), n, dim)
+    def points(self, gen, count, n, dim, *, pixels=None, resolution=None) -> np.ndarray:
+        """``build(draw(gen, count, n, dim), n, dim)``: (count, n, dim) float64 (a
+        'screen' form also takes the pixels and the resolution)."""
+        draws = self.draw(gen, count, n, dim)
+        if self.layout == "screen":
+            return self.build(draws, n, dim, count, pixels, resolution)
+        return self.build(draws, n, dim)
 

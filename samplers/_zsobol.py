@@ -10,6 +10,7 @@ import numpy as np
 
 from ._owen import reverse_bits, scramble_reversed
 from ._qmc import _sobol_direction_numbers
+from ._source import CompiledForm
 from ._validate import as_generator, check_batch, check_int, check_pixels
 
 _U64 = np.uint64
@@ -220,11 +221,10 @@ def zsobol_joint(n, dim=2, *, rng=None, batch=None, pixels=None, resolution=None
     return _z_order_sobol(n, dim, rng, batch, pixels, resolution, joint=True, name="zsobol-joint")
 
 
-def _z_order_sobol(n, dim, rng, batch, pixels, resolution, *, joint, name):
-    n, dim, batch = check_int(n, "n"), check_int(dim, "dim"), check_batch(batch)
+def _z_order_layout(n, count, pixels, resolution, name):
+    """(pixels (count, 2), Morton bits a coordinate, log2 n, index bits), checked."""
     if not zsobol_accepts(n):
         raise ValueError(f"n must be a power of two for sampler {name!r}, got {n}")
-    count = batch or 1
     if pixels is None:
         pixels, tile = _square_tile(count)
         resolution = tile if resolution is None else resolution
@@ -239,10 +239,25 @@ def _z_order_sobol(n, dim, rng, batch, pixels, resolution, *, joint, name):
     if bits > 32:
         raise ValueError(f"{name} indexes at most 2^32 samples: resolution {tuple(resolution)} "
                          f"with n = {n} needs {bits} bits")
-    gen = as_generator(rng)
-    # dimensions that share one digit permutation: all of them, or pairs (pbrt-v4)
-    groups = [range(dim)] if joint else [range(d, min(d + 2, dim)) for d in range(0, dim, 2)]
-    seeds = gen.integers(0, 2**32, size=dim + len(groups), dtype=np.uint64)
+    return pixels, side_bits, log2n, bits
+
+
+def _groups(dim, joint):
+    """Dimensions that share one digit permutation: all of them, or pairs (pbrt-v4)."""
+    return [range(dim)] if joint else [range(d, min(d + 2, dim)) for d in range(0, dim, 2)]
+
+
+def _z_order_seeds(gen, dim, joint):
+    """The image's draws: an Owen seed per dimension, a permutation seed per group."""
+    return as_generator(gen).integers(0, 2**32, size=dim + len(_groups(dim, joint)), dtype=np.uint64)
+
+
+def _z_order_sobol(n, dim, rng, batch, pixels, resolution, *, joint, name):
+    n, dim, batch = check_int(n, "n"), check_int(dim, "dim"), check_batch(batch)
+    count = batch or 1
+    pixels, side_bits, log2n, bits = _z_order_layout(n, count, pixels, resolution, name)
+    groups = _groups(dim, joint)
+    seeds = _z_order_seeds(rng, dim, joint)
     morton = _morton(pixels[:, 0].astype(_U64), pixels[:, 1].astype(_U64), side_bits)
     prefix = morton << _U64(log2n)
     # pairs take Sobol's first two dimensions (a (0, 2)-sequence; later Sobol pairs are
@@ -264,3 +279,26 @@ def _z_order_sobol(n, dim, rng, batch, pixels, resolution, *, joint, name):
             # 32-bit digits over 2^32 are at most 1 - 2^-32: below 1 with no clipping
             np.multiply(scrambled, 1.0 / 2.0**32, out=points[..., d])
     return points if batch else points[0]
+
+
+def _z_order_form(joint, name):
+    """The compiled form: the image's seeds drawn as the sampler draws them, and the
+    patterns built per sample by `samplers.kernels.zsobol_points` (no table of
+    distinct digit sets: a compiled hash per level is cheaper than the lookup)."""
+    def draw(gen, count, n, dim):
+        return _z_order_seeds(gen, dim, joint)
+
+    def build(seeds, n, dim, count, pixels=None, resolution=None):
+        from .kernels import zsobol_points
+
+        pixels, side_bits, log2n, bits = _z_order_layout(n, count, pixels, resolution, name)
+        morton = _morton(pixels[:, 0].astype(_U64), pixels[:, 1].astype(_U64), side_bits)
+        direction = np.ascontiguousarray(_sobol_direction_numbers(dim if joint else 2, bits).T)
+        return zsobol_points(morton, n, log2n, dim, bits, joint, seeds, direction,
+                             _FLAT_PERMUTATIONS4)
+
+    return CompiledForm(draw, build, layout="screen")
+
+
+ZSOBOL_FORM = _z_order_form(False, "zsobol")
+ZSOBOL_JOINT_FORM = _z_order_form(True, "zsobol-joint")

@@ -84,7 +84,10 @@ def test_other_apertures_agree(aperture, disk_map):
     assert np.max(np.abs(a - render(scene, "jittered", 9, rng=1, engine="numpy"))) <= 1e-12
 
 
-COMPILED = [name for name in samplers.names() if samplers.info(name).compiled is not None]
+# per-pixel samplers padded by groups; the screen samplers' forms draw every dimension
+# at once from the image's seed (tests/test_zsobol.py checks them)
+COMPILED = [name for name in samplers.names()
+            if samplers.info(name).compiled is not None and not samplers.info(name).screen]
 
 
 @pytest.mark.parametrize("name", ["motion", "rect-defocus", "checker-horizon"])
@@ -96,7 +99,7 @@ def test_compiled_forms_rebuild_exactly_the_samples_of_stratified_groups(name, s
     groups, count = sample_groups(scene), 5
     for spp in [spp for spp in (1, 7, 12, 25, 64) if samplers.info(sampler).accepts(spp)]:
         expected = camera_samples(scene, sampler, spp, "shuffled", np.random.default_rng(3), count)
-        forms = compiled_forms(sampler, "shuffled", groups)
+        forms = compiled_forms(samplers.resolve(sampler), "shuffled", groups)
         drawn = draw_groups(groups, forms, spp, "shuffled", np.random.default_rng(3), count)
         rebuilt = []
         for form, dim, (draws, order) in zip(forms, groups, drawn):

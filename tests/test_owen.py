@@ -56,8 +56,30 @@ def test_the_shipped_sobol_table_is_scipys():
     table = qmc._direction_table()
     assert table.shape == (qmc._TABLE_DIMS, qmc._TABLE_BITS) and table.dtype == np.uint32
     assert np.array_equal(table, qmc.scipy_direction_numbers(qmc._TABLE_DIMS, qmc._TABLE_BITS))
+    # and, independently of scipy's own table, v_k read off its points (gray order)
+    from scipy.stats import qmc as scipy_qmc
+    points = scipy_qmc.Sobol(32, scramble=False, bits=32).random_base2(20) * 2.0**32
+    assert np.array_equal(points[2 ** np.arange(1, 21) - 1].T.astype(np.uint32), table[:, :20])
     # beyond the table, scipy itself
     assert np.array_equal(qmc._sobol_direction_numbers(40, 6), qmc.scipy_direction_numbers(40, 6))
+
+
+def test_a_wide_zsobol_image_does_not_generate_two_to_the_bits_points():
+    """A 16384-wide image at 1 spp needs 28-bit indices: the direction numbers come from
+    the shipped table, not from 2^28 scipy points (4 GiB; the hypothesis test of the
+    screen forms found it by running out of memory)."""
+    import tracemalloc
+
+    import samplers
+
+    tracemalloc.start()
+    pixels = [[0, 0], [16383, 1], [9000, 1]]
+    points = samplers.zsobol_joint(1, 5, rng=0, batch=3, pixels=pixels, resolution=(16384, 2))
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert points.shape == (3, 1, 5) and peak < 20e6
+    assert np.array_equal(points, samplers.info("zsobol-joint").compiled.points(
+        np.random.default_rng(0), 3, 1, 5, pixels=np.array(pixels), resolution=(16384, 2)))
 
 
 def test_an_owen_sobol_render_does_not_import_scipy_stats():

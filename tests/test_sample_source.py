@@ -13,23 +13,30 @@ COMPILED = [name for name in samplers.names() if samplers.info(name).compiled is
 
 @settings(max_examples=60, deadline=None)
 @given(name=st.sampled_from(COMPILED), n=st.integers(1, 300), dim=st.integers(1, 6),
-       count=st.integers(1, 4), seed=st.integers(0, 2**32 - 1))
-def test_every_form_builds_its_samplers_points_from_the_same_draws(name, n, dim, count, seed):
+       count=st.integers(1, 4), seed=st.integers(0, 2**32 - 1),
+       resolution=st.tuples(st.integers(1, 70), st.integers(1, 70)))
+def test_every_form_builds_its_samplers_points_from_the_same_draws(name, n, dim, count, seed,
+                                                                   resolution):
     entry = samplers.info(name)
+    screen = {}
+    if entry.screen:                     # pixels anywhere in an image of any size
+        flat = np.random.default_rng(seed).integers(0, resolution[0] * resolution[1], count)
+        screen = {"pixels": np.stack([flat % resolution[0], flat // resolution[0]], axis=1),
+                  "resolution": resolution}
     if entry.dims is not None:
         dim = entry.dims[0]
     while not entry.accepts(n):          # the next size the sampler takes (oa: s^2)
         n += 1
     if name.startswith("oa"):
         dim = min(dim, int(round(n**0.5)) + 1)
-    expected = entry.function(n, dim, rng=seed, batch=count)
+    expected = entry.function(n, dim, rng=seed, batch=count, **screen)
     gen = np.random.default_rng(seed)
-    got = entry.compiled.points(gen, count, n, dim)
+    got = entry.compiled.points(gen, count, n, dim, **screen)
     assert got.shape == (count, n, dim) and got.dtype == np.float64
     assert np.array_equal(got, expected)
     # and nothing is left in the generator that the numpy sampler would not have taken
     after = np.random.default_rng(seed)
-    entry.function(n, dim, rng=after, batch=count)
+    entry.function(n, dim, rng=after, batch=count, **screen)
     assert gen.random() == after.random()
 
 

@@ -103,7 +103,7 @@ def _stream_patterns(spp, key, sampler, pixels=64):
     """Each pixel's (spp, 4) pattern of a render's streams (pixel x, y, lens u, v)."""
     from raytrace._compiled import stream_plan
 
-    plan = stream_plan(sampler, "shuffled", (2, 2), spp)
+    plan = stream_plan(samplers.resolve(sampler), "shuffled", (2, 2), spp)
     return stream_samples(key, np.arange(pixels), spp, plan.tables, plan.columns, plan.permute,
                           plan.patterns, plan.factors, plan.digits)
 
@@ -166,7 +166,8 @@ def test_tiles_depend_on_spp_alone_and_hold_bounded_rays():
         assert tile * spp <= max(1 << 16, spp)
 
 
-SAMPLERS = ["uniform", "jittered", "multijitter", "nrooks", "sobol-owen", "pmj02", "zsobol", "dithered"]
+SAMPLERS = ["uniform", "jittered", "multijitter", "nrooks", "sobol-owen", "pmj02", "zsobol", "zsobol-joint",
+            "dithered"]
 
 
 @settings(max_examples=25, deadline=None)

@@ -1,5 +1,6 @@
 """zsobol: one Owen-scrambled Sobol sequence over the screen in Morton order."""
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -160,3 +161,26 @@ def test_errors_match_pbrt_v4s_own_zsobol_points(spp):
     # the comparison has power: independent per-pixel patterns are told apart
     z_independent = z_scores(_block_statistics(_samplab_images("sobol-owen", spp, 256)), reference)
     assert np.max(np.abs(z_independent)) > 10, np.round(z_independent, 1)
+
+
+@settings(max_examples=40, deadline=None)
+@given(name=st.sampled_from(["zsobol", "zsobol-joint", "dithered"]), log2n=st.integers(0, 9),
+       dim=st.integers(1, 6), columns=st.integers(1, 20000), rows=st.integers(1, 200),
+       count=st.integers(1, 40), seed=st.integers(0, 2**63))
+def test_the_compiled_screen_forms_build_the_numpy_patterns(name, log2n, dim, columns, rows, count,
+                                                            seed):
+    """The 'screen' forms (samplers.kernels.zsobol_points, dithered_points) against the
+    numpy samplers, bit for bit, for any pixels of any image size the sampler takes."""
+    entry, n = samplers.info(name), 1 << log2n
+    gen = np.random.default_rng(seed)
+    flat = gen.integers(0, columns * rows, count)
+    screen = {"pixels": np.stack([flat % columns, flat // columns], axis=1),
+              "resolution": (columns, rows)}
+    try:
+        expected = entry.function(n, dim, rng=seed, batch=count, **screen)
+    except ValueError as exc:          # more than 2^32 indices: the form says the same
+        with pytest.raises(ValueError, match=re.escape(str(exc))):
+            entry.compiled.points(np.random.default_rng(seed), count, n, dim, **screen)
+        return
+    got = entry.compiled.points(np.random.default_rng(seed), count, n, dim, **screen)
+    assert np.array_equal(got, expected)

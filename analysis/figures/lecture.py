@@ -54,6 +54,8 @@ def gallery(path, quick, workers=None, samplers_shown=None, counts=(16, 256)):
 def spectra(path, quick, workers=None):
     from matplotlib.colors import LogNorm
 
+    import samplers
+
     from ..spectrum import mean_periodogram, radial_average
 
     plt = pyplot()
@@ -61,7 +63,7 @@ def spectra(path, quick, workers=None):
     trials = 8 if quick else 64
     fig, axes = plt.subplots(2, len(names), figsize=(3.2 * len(names), 6.4), layout="constrained")
     for col, name in enumerate(names):
-        p = mean_periodogram(name, 256, trials if name != "poisson" else 8, 32, rng=col)
+        p = mean_periodogram(name, 256, 8 if samplers.info(name).serial else trials, 32, rng=col)
         shown = p.copy()
         shown[32, 32] = np.nan
         image = axes[0, col].imshow(np.nan_to_num(shown.T, nan=1.0), origin="lower",
