@@ -4,7 +4,8 @@ Each tree runs in its own process (its packages first on sys.path), the speed ro
 alternating which tree goes first, so that both see the same machine:
 
 - errors: `analysis.table.error_table` on rect-defocus and checker-tilted, uniform,
-  jittered, multijitter and sobol-owen at 4 and 16 spp, 48 trials, seed 0; the table
+  jittered, multijitter and sobol-owen (or ``--error-samplers``) at 4 and 16 spp, 48
+  trials, seed 0; the table
   gives each RMSE with its standard error and their difference in standard errors;
 - speed: 256 x 256 renders of the peer scenes (compiled engine, default workers),
   uniform, jittered, nrooks and multijitter (or ``--samplers``; screen samplers with
@@ -32,7 +33,7 @@ sys.path.insert(0, sys.argv[1])
 from analysis.table import error_table
 out = {}
 for scene in ["rect-defocus", "checker-tilted"]:
-    r = error_table(scene, ["uniform", "jittered", "multijitter", "sobol-owen"], [4, 16], 48,
+    r = error_table(scene, sys.argv[3].split(","), [4, 16], 48,
                     seed=0, progress=False)
     out[scene] = [(row["sampler"], row["spp"], row["rmse"], row["rmse_se"]) for row in r["rows"]]
 print(json.dumps(out))
@@ -73,13 +74,15 @@ def main(argv=None):
     parser.add_argument("--samplers", default="uniform,jittered,nrooks,multijitter",
                         help="samplers of the speed rounds (screen samplers render joint)")
     parser.add_argument("--skip-errors", action="store_true", help="only the speed rounds")
+    parser.add_argument("--error-samplers", default="uniform,jittered,multijitter,sobol-owen",
+                        help="samplers of the error tables")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from peers import cpu_name
 
     print(f"# before {args.before} against after {args.after}, {cpu_name()}\n")
-    before, after = ({}, {}) if args.skip_errors else (run_in(args.before, ERRORS),
-                                                         run_in(args.after, ERRORS))
+    before, after = ({}, {}) if args.skip_errors else (
+        run_in(args.before, ERRORS, args.error_samplers), run_in(args.after, ERRORS, args.error_samplers))
     if before:
         print("| scene | sampler | spp | RMSE before | RMSE after | difference / SE |")
         print("|---|---|---|---|---|---|")
@@ -92,6 +95,8 @@ def main(argv=None):
         order = [("before", args.before), ("after", args.after)]
         for which, tree in order if round_ % 2 == 0 else order[::-1]:
             speeds[which].append(run_in(tree, SPEED, args.samplers))
+    if not args.rounds:
+        return
     print("\n| scene | sampler | spp | before (M rays/s) | after (M rays/s) | after / before |")
     print("|---|---|---|---|---|---|")
     for key in speeds["before"][0]:

@@ -1,7 +1,7 @@
 """The renderer's compiled path: which engine, and what the kernels are fed.
 
 A sampler whose form the render's counter-based streams can make (`stream_plan`:
-uniform, jittered, nrooks, multijitter, sobol-owen) is drawn inside the kernel from
+uniform, jittered, nrooks, multijitter, cmj, sobol-owen) is drawn inside the kernel from
 the render's key (`raytrace.streams`). Any other sampler registered with a
 `samplers.CompiledForm` is asked, tile by tile, for its draws (the very
 numbers its numpy function would take from the generator, in the same order, group
@@ -132,6 +132,7 @@ class StreamPlan:
     patterns: tuple = (False, False)        # (pixel, lens) multi-jittered
     factors: tuple | None = None            # their m x q grid (None: balanced_factors)
     digits: np.ndarray | None = None        # (spp, 5) Sobol digits: every group Owen-scrambled
+    hashed: bool = False                    # the patterns Kensler's (cmj), not Chiu et al.'s
 
 
 def _streamed(form):
@@ -183,13 +184,14 @@ def stream_plan(sampler, strategy, groups, spp):
     if True in layouts:
         return None                   # digits mixed with other groups: a generator draws
     factors = (spp, 1) if any(form.stream == "nrooks" for form in forms) else None
+    hashed = any(form.stream == "cmj" for form in forms)
     if strategy == "joint":
         form = forms[0]
         if form.stream is not None:
             if sum(groups) != 2:
                 return None           # a pattern stream is 2D; numpy draws the rest
             return StreamPlan(strata_tables({}, spp), columns, (False, False), False, False,
-                              (True, False), factors)
+                              (True, False), factors, hashed=hashed)
         grid = form.grid(spp, sum(groups)) if form.grid is not None else None
         cells, counts = np.zeros((5, spp)), np.ones(5)
         if grid is not None:
@@ -210,7 +212,7 @@ def stream_plan(sampler, strategy, groups, spp):
                has_time and shuffled and forms[-1].permuted)
     patterns = (_patterned(forms[0], groups[0]), has_lens and _patterned(forms[1], groups[1]))
     return StreamPlan(strata_tables(grids, spp), columns, permute, has_lens, has_time, patterns,
-                      factors)
+                      factors, hashed=hashed)
 
 
 def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None, plan=None,
@@ -232,7 +234,7 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
         def trace(pixels, gen=None):
             return _kernels.pixel_means_streams(key, plan.tables, plan.permute, plan.patterns,
                                                 plan.factors, plan.lens, plan.time, pixels,
-                                                *scene_args, spp, plan.digits)
+                                                *scene_args, spp, plan.digits, plan.hashed)
         return trace
     forms = compiled_forms(sampler, strategy, groups)
     if forms is not None and forms[0].layout == "screen":

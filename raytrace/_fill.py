@@ -11,7 +11,7 @@ import numpy as np
 
 from samplers.kernels import jit as _jit
 from samplers.kernels import owen_coordinate as _owen, philox4x32_words as _philox
-from samplers.kernels import stratum_coordinate as _stratum
+from samplers.kernels import cmj_point as _cmj_point, stratum_coordinate as _stratum
 from samplers import ONE_MINUS
 
 _WORD = 2.0 ** -32               # samplers._streams.WORD_SCALE
@@ -111,6 +111,16 @@ def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, out_x, out_y):
             out_y[k] = min((out_y[k] + float(j * m + sigma[j * m + i])) / n, ONE_MINUS)
 
 
+@_jit
+def _cmj_pattern(p, purpose, spp, m, q, key0, key1, out_x, out_y):
+    """One pixel's correlated multi-jittered pattern (`raytrace.streams.cmj_stream`,
+    number for number): its pattern index from word 0 of sample 0 of ``purpose``."""
+    w0, _, _, _ = _philox(_U0, p, np.uint64(purpose), _U0, key0, key1)
+    pattern = _U1 + ((w0 * np.uint64(0xFFFFFFFF)) >> np.uint64(32))
+    for j in range(spp):
+        out_x[j], out_y[j] = _cmj_point(j, spp, m, q, pattern)
+
+
 @_jit(inline=True)
 def _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u):
     """Pixel p's purpose-1 words: its time uniforms into time_u and its lens and time
@@ -160,7 +170,8 @@ def fill_owen_streams(first, block, spp, scratch, pixels, key0, key1, digits, le
 @_jit
 def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
                  scales, lens, has_time, permute_lens, permute_time, lens_order, time_order,
-                 time_u, patterned_pixel, patterned_lens, m, q, patterns, ints, t_open, t_close):
+                 time_u, patterned_pixel, patterned_lens, m, q, hashed, patterns, ints, t_open,
+                 t_close):
     """Uniform, jittered or multi-jittered groups from the render's Philox streams
     (`raytrace.streams.stream_samples`, number for number): per pixel the purpose-1
     words (time uniforms, Fisher-Yates draws of both padding permutations) and the
@@ -172,9 +183,15 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
         if has_time or permute_lens or permute_time:
             _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u)
         if patterned_pixel:
-            _multijitter_pattern(p, 2, spp, m, q, key0, key1, ints, patterns[0], patterns[1])
+            if hashed:
+                _cmj_pattern(p, 2, spp, m, q, key0, key1, patterns[0], patterns[1])
+            else:
+                _multijitter_pattern(p, 2, spp, m, q, key0, key1, ints, patterns[0], patterns[1])
         if lens and patterned_lens:
-            _multijitter_pattern(p, 3, spp, m, q, key0, key1, ints, patterns[2], patterns[3])
+            if hashed:
+                _cmj_pattern(p, 3, spp, m, q, key0, key1, patterns[2], patterns[3])
+            else:
+                _multijitter_pattern(p, 3, spp, m, q, key0, key1, ints, patterns[2], patterns[3])
         for j in range(spp):
             k = q_ * spp + j
             w0, w1, w2, w3 = _U0, _U0, _U0, _U0

@@ -261,7 +261,7 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
                  uniforms_time, lens_order, time_order, jittered, cells, counts, scales, digits,
                  seeds, lens, has_time, pixels, columns, cam, kind, world, rects, background,
                  t_open, t_close, key0, key1, permute_lens, permute_time, patterned_pixel,
-                 patterned_lens, mj_columns, mj_rows, out):
+                 patterned_lens, mj_columns, mj_rows, hashed, out):
     """Mean value of each of ``count`` pixels' ``spp`` samples into ``out``, traced in
     blocks of about BLOCK_SAMPLES samples. ``source`` says where samples come from:
     drawn by numpy (``samples``), rebuilt from the uniforms of uniform or jittered
@@ -297,7 +297,7 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
             _fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
                           scales, lens, has_time, permute_lens, permute_time, stream_lens,
                           stream_time, stream_u, patterned_pixel, patterned_lens, mj_columns,
-                          mj_rows, patterns, ints, t_open, t_close)
+                          mj_rows, hashed, patterns, ints, t_open, t_close)
         for q in range(block):
             col = float(pixels[first + q] % columns)
             row = float(pixels[first + q] // columns)
@@ -312,7 +312,7 @@ def _run(source, count, spp, pixels, columns, cam, kind, world, rects, backgroun
          t_close, lens, has_time, samples=None, time_index=-1, uniforms=(None, None, None),
          orders=(None, None), jittered=False, cells=None, counts=None, scales=None,
          digits=None, seeds=None, key=0, permute=(False, False), patterns=(False, False),
-         factors=None):
+         factors=None, hashed=False):
     """Call `_pixel_means` with placeholders for the inputs ``source`` does not use."""
     if not available():
         raise ImportError("engine='numba' needs numba (pip install numba)")
@@ -334,7 +334,7 @@ def _run(source, count, spp, pixels, columns, cam, kind, world, rects, backgroun
                  no2u if seeds is None else seeds, bool(lens), bool(has_time), pixels, columns,
                  cam, kind, world, rects, float(background), float(t_open), float(t_close),
                  np.uint64(key & 0xFFFFFFFF), np.uint64(key >> 32), bool(permute[0]),
-                 bool(permute[1]), bool(patterns[0]), bool(patterns[1]), *factors, out)
+                 bool(permute[1]), bool(patterns[0]), bool(patterns[1]), *factors, bool(hashed), out)
     return out
 
 
@@ -371,11 +371,13 @@ def pixel_means_owen(draws, pixels, columns, cam, kind, world, rects, background
 
 
 def pixel_means_streams(key, tables, permute, patterns, factors, lens, has_time, pixels, columns,
-                        cam, kind, world, rects, background, t_open, t_close, spp, digits=None):
+                        cam, kind, world, rects, background, t_open, t_close, spp, digits=None,
+                        hashed=False):
     """Pixel means of uniform, jittered or multi-jittered groups drawn from the render's
     Philox streams (`raytrace.streams`) inside the kernel; ``permute`` (lens, time) says
     which groups padding reorders, ``patterns`` (pixel, lens) which are multi-jittered
-    on the grid ``factors`` (None: `samplers.balanced_factors`); ``digits`` (spp, 5)
+    on the grid ``factors`` (None: `samplers.balanced_factors`; ``hashed``: Kensler's
+    correlated multi-jittered patterns); ``digits`` (spp, 5)
     make every group Owen-scrambled Sobol with seeds from the streams."""
     jittered, cells, counts, scales = tables
     if digits is not None:
@@ -385,4 +387,4 @@ def pixel_means_streams(key, tables, permute, patterns, factors, lens, has_time,
     return _run(SOURCE_STREAMS, len(pixels), spp, pixels, columns, cam, kind, world, rects,
                 background, t_open, t_close, lens=lens, has_time=has_time, jittered=jittered,
                 cells=cells, counts=counts, scales=scales, key=key, permute=permute,
-                patterns=patterns, factors=factors)
+                patterns=patterns, factors=factors, hashed=hashed)

@@ -7,7 +7,7 @@ nothing but the key and the pixel: not on the chunk it falls in, the thread that
 traces it, the engine, or which window of the image is rendered (`render(region=)`).
 
 Samplers whose `samplers.CompiledForm` has the 'strata' layout (uniform, jittered) or
-the 'digits' layout (sobol-owen) or a 'multijitter' or 'nrooks' stream are drawn this
+the 'digits' layout (sobol-owen) or a 'multijitter', 'nrooks' or 'cmj' stream are drawn this
 way in full, inside the compiled kernel as here in numpy:
 
 - purpose 0, words 0-3: the uniforms of the pixel x, pixel y, lens u and lens v
@@ -15,7 +15,8 @@ way in full, inside the compiled kernel as here in numpy:
 - purpose 1, word 0: the time uniform of sample j; words 1 and 2 at sample i: the
   Fisher-Yates draws at step i of the lens and of the time padding permutation;
 - purposes 2 and 3: a multi-jittered (or N-rooks) pixel and lens pattern
-  (`multijitter_stream`);
+  (`multijitter_stream`), or a correlated multi-jittered one's pattern index
+  (`cmj_stream`, word 0 of sample 0);
 - purpose 4: the Owen scramble seeds of a 'digits' sampler (sobol-owen), one a column
   (`scramble_seeds`); its Sobol digits are fixed, shared by every pixel.
 
@@ -37,8 +38,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from samplers import (ONE_MINUS, balanced_factors, bounded, key_words, nested_uniform_scramble,
-                      philox4x32, word_uniforms)
+from samplers import (ONE_MINUS, balanced_factors, bounded, cmj_patterns, key_words,
+                      nested_uniform_scramble, philox4x32, word_uniforms)
 
 PURPOSE_COORDINATES, PURPOSE_EXTRA, PURPOSE_PIXEL_PATTERN, PURPOSE_LENS_PATTERN = 0, 1, 2, 3
 #: Owen scramble seeds: words 0-3 of sample 0 for columns 0-3, word 0 of sample 1 for column 4
@@ -121,6 +122,17 @@ def multijitter_stream(key, pixels, spp, purpose, factors=None):
     return np.minimum(points, ONE_MINUS)
 
 
+def cmj_stream(key, pixels, spp, purpose, factors=None):
+    """(P, spp, 2) correlated multi-jittered patterns (`samplers.cmj_patterns`): each
+    pixel's pattern index ``1 + bounded(w, 2^32 - 1)`` from word 0 of sample 0 of
+    ``purpose`` (2: pixel group, 3: lens group), every point then a function of its
+    index and the pattern's (Kensler's construction, inside the kernel too). Kensler's
+    hashed permutations are not uniform over all permutations (docs/samplers.md)."""
+    k0, k1 = key_words(key)
+    word = philox4x32(0, np.asarray(pixels, dtype=np.uint64), purpose, 0, k0, k1)[0]
+    return cmj_patterns(1 + bounded(word, 2 ** 32 - 1), spp)
+
+
 def scramble_seeds(key, pixels):
     """(P, 5) uint32 Owen scramble seeds of ``pixels``, one per kernel column."""
     k0, k1 = key_words(key)
@@ -147,7 +159,7 @@ def owen_stream(key, pixels, spp, digits, columns_used, orders):
 
 
 def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(False, False),
-                   factors=None, digits=None):
+                   factors=None, digits=None, hashed=False):
     """(P, spp, d) camera samples of ``pixels`` from the render's streams, the kernel's
     five columns (pixel x, y, lens u, v, time) restricted to ``columns_used``.
 
@@ -156,7 +168,8 @@ def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(Fa
     are reordered by their padding permutations (strategy 'shuffled'); ``patterns``
     whether the pixel and the lens group are multi-jittered (`multijitter_stream`, on
     the grid ``factors``) rather than stratified by the tables; ``digits`` (spp, 5), when
-    given, make every group Owen-scrambled Sobol (`owen_stream`)."""
+    given, make every group Owen-scrambled Sobol (`owen_stream`); ``hashed`` makes the
+    patterns Kensler's correlated multi-jittered ones (`cmj_stream`)."""
     stratified, cells, counts, _ = tables
     # purpose 1 once, for the time uniforms and both padding permutations
     extra = _words(key, pixels, spp, PURPOSE_EXTRA) if 4 in columns_used or any(permute) else None
@@ -167,10 +180,11 @@ def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(Fa
         return owen_stream(key, pixels, spp, digits, columns_used, (lens_order, time_order))
     rows = np.arange(len(pixels))[:, None]
     drawn = {}
+    pattern_stream = cmj_stream if hashed else multijitter_stream
     if patterns[0]:
-        drawn[0] = multijitter_stream(key, pixels, spp, PURPOSE_PIXEL_PATTERN, factors)
+        drawn[0] = pattern_stream(key, pixels, spp, PURPOSE_PIXEL_PATTERN, factors)
     if patterns[1] and 2 in columns_used:
-        drawn[2] = multijitter_stream(key, pixels, spp, PURPOSE_LENS_PATTERN, factors)[rows, lens_order]
+        drawn[2] = pattern_stream(key, pixels, spp, PURPOSE_LENS_PATTERN, factors)[rows, lens_order]
     out = np.empty((len(pixels), spp, len(columns_used)))
     coords = None
     for k, column in enumerate(columns_used):

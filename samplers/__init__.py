@@ -11,7 +11,7 @@ the other packages' boundaries. `philox4x32` (Philox4x32-10) is the counter-base
 generator a renderer draws its samples from as pure functions of their index.
 """
 
-from ._cmj import cmj
+from ._cmj import cmj, cmj_patterns
 from ._disk import DISK_MAPS, concentric_map, disk_map, naive_map, polar_map
 from ._factor import balanced_factors
 from ._groups import PAIRINGS, padding_draws, random_orders, stratified_groups
@@ -34,7 +34,7 @@ from ._validate import ONE_MINUS, as_generator, available_memory, check_batch, c
 
 __all__ = [
     "CompiledForm", "DISK_MAPS", "dithered", "void_and_cluster", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
-    "available_memory", "balanced_factors", "bounded", "check_batch", "check_form", "check_int", "check_memory", "cmj", "concentric_map", "disk_map",
+    "available_memory", "balanced_factors", "bounded", "check_batch", "check_form", "check_int", "check_memory", "cmj", "cmj_patterns", "concentric_map", "disk_map",
     "fair_integers", "get", "grid4d", "halton", "info", "jittered", "key_words", "modulo_counts",
     "multijitter", "naive_map", "names", "nqueens", "nqueens_base",
     "nested_uniform_scramble", "nrooks", "oa", "padding_draws", "oa_jittered", "bose_array", "philox4x32", "pmj02", "poisson", "polar_map", "random_orders",

@@ -164,4 +164,21 @@ def _cmj_build(p, n, dim):
     return finish(points, count)
 
 
-CMJ_FORM = CompiledForm(_cmj_draws, _cmj_build)
+def cmj_patterns(indices, n):
+    """`cmj`'s patterns (count, n, 2) for given pattern indices (count,) in [1, 2**32):
+    what `cmj` builds from the indices it draws, for renderers that take the indices
+    from their own streams (`raytrace.streams.cmj_stream`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> cmj_patterns([7, 7], 4).shape
+    (2, 4, 2)
+    """
+    indices = np.asarray(indices, dtype=np.uint64).reshape(-1)
+    if np.any(indices < 1) or np.any(indices >= 2**32):
+        raise ValueError("indices must lie in [1, 2**32)")
+    return _cmj_build(indices.astype(_U32)[None, :], check_int(n, "n"), 2)
+
+
+CMJ_FORM = CompiledForm(_cmj_draws, _cmj_build, stream="cmj")

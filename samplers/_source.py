@@ -16,7 +16,7 @@ from typing import Callable
 import numpy as np
 
 LAYOUTS = ("points", "strata", "digits", "screen")
-STREAMS = (None, "multijitter", "nrooks")
+STREAMS = (None, "multijitter", "nrooks", "cmj")
 
 
 @dataclass(frozen=True)
@@ -50,12 +50,14 @@ class CompiledForm:
         Whether padding (`stratified_groups`) reorders this sampler's group by a random
         permutation; False where a permutation changes nothing in distribution
         (independent uniform points), which skips its draws.
-    stream : {None, 'multijitter', 'nrooks'}, optional
+    stream : {None, 'multijitter', 'nrooks', 'cmj'}, optional
         How a renderer draws this sampler's 2D groups from counter-based streams instead
         of a generator (`raytrace.streams`): 'multijitter', Chiu et al.'s column and row
         permutations and jitter from Philox words on the sampler's m x q grid; 'nrooks',
         the same on the n x 1 grid (x in stratum k, y in stratum sigma(k)), its 1D
-        groups one point per 1/n. 'strata' layouts are drawn from streams without it;
+        groups one point per 1/n; 'cmj', Kensler's construction of each point from its
+        index and the pattern's index (one Philox word a pattern). 'strata' layouts are
+        drawn from streams without it;
         None otherwise: the renderer draws from a generator.
     """
 

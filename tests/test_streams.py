@@ -105,10 +105,10 @@ def _stream_patterns(spp, key, sampler, pixels=64):
 
     plan = stream_plan(samplers.resolve(sampler), "shuffled", (2, 2), spp)
     return stream_samples(key, np.arange(pixels), spp, plan.tables, plan.columns, plan.permute,
-                          plan.patterns, plan.factors, plan.digits)
+                          plan.patterns, plan.factors, plan.digits, plan.hashed)
 
 
-@pytest.mark.parametrize("sampler", ["jittered", "multijitter", "nrooks", "sobol-owen"])
+@pytest.mark.parametrize("sampler", ["jittered", "multijitter", "nrooks", "cmj", "sobol-owen"])
 @pytest.mark.parametrize("spp", [12, 16, 64])
 def test_the_audit_finds_the_stream_patterns_keep_their_claims_independent_and_uniform(sampler, spp):
     """The audit's own checks on what the streams make: each group of each pixel keeps
@@ -145,15 +145,15 @@ def test_a_multijittered_stream_pattern_is_jittered_and_latin_at_every_count():
 
 def test_the_numpy_and_compiled_engines_draw_the_same_stream_samples():
     scene = raytrace.scene.variant("motion", resolution=[16, 8])
-    for sampler in ("uniform", "jittered", "multijitter", "nrooks", "sobol-owen"):
+    for sampler in ("uniform", "jittered", "multijitter", "nrooks", "cmj", "sobol-owen"):
         for strategy in raytrace.STRATEGIES:
-            if sampler == "multijitter" and strategy == "joint":
+            if sampler in ("multijitter", "cmj") and strategy == "joint":
                 continue                  # 2D only: the scene draws 3 dimensions
             a = raytrace.render(scene, sampler, 9, strategy=strategy, rng=5, engine="numpy")
             b = raytrace.render(scene, sampler, 9, strategy=strategy, rng=5, engine="numba")
             assert np.array_equal(a, b), (sampler, strategy)
     pinhole = raytrace.scene.variant("checker-tilted", resolution=[16, 8])
-    for sampler in ("multijitter", "nrooks"):
+    for sampler in ("multijitter", "nrooks", "cmj"):
         a = raytrace.render(pinhole, sampler, 12, strategy="joint", rng=5, engine="numpy")
         assert np.array_equal(a, raytrace.render(pinhole, sampler, 12, strategy="joint", rng=5,
                                                  engine="numba"))
@@ -166,8 +166,8 @@ def test_tiles_depend_on_spp_alone_and_hold_bounded_rays():
         assert tile * spp <= max(1 << 16, spp)
 
 
-SAMPLERS = ["uniform", "jittered", "multijitter", "nrooks", "sobol-owen", "pmj02", "zsobol", "zsobol-joint",
-            "dithered"]
+SAMPLERS = ["uniform", "jittered", "multijitter", "nrooks", "cmj", "sobol-owen", "pmj02", "zsobol",
+            "zsobol-joint", "dithered"]
 
 
 @settings(max_examples=25, deadline=None)
@@ -230,3 +230,38 @@ def test_kenslers_hashed_permutation_is_not_uniform_and_the_streams_are():
         ours = _pair_frequencies(stream_orders(99, np.arange(count), n, 1), n)
         assert stats.chisquare(ours * (count / (n * (n - 1)))).pvalue > 1e-4
         assert 0.8 < ours.min() and ours.max() < 1.2          # 833 a pair at n = 16: SE 3.5 %
+
+
+def test_a_cmj_stream_pattern_is_kenslers_for_its_pattern_index():
+    """cmj from the streams: each pixel's pattern is `samplers.cmj`'s construction for
+    the pattern index of its Philox word (1 + bounded(w, 2^32 - 1)), jittered on the
+    m x q grid and Latin, and the compiled kernel's points are those numbers."""
+    from raytrace.streams import cmj_stream
+
+    k0, k1 = samplers.key_words(31)
+    for spp in (1, 2, 6, 7, 12, 16, 30):
+        m, q = samplers.balanced_factors(spp, 2)
+        patterns = cmj_stream(31, np.arange(20), spp, 3)
+        word = samplers.philox4x32(0, np.arange(20, dtype=np.uint64), 3, 0, k0, k1)[0]
+        index = 1 + (word.astype(np.uint64) * np.uint64(2**32 - 1) >> np.uint64(32))
+        assert np.array_equal(patterns, samplers.cmj_patterns(index, spp))
+        for pattern in patterns:
+            for axis in (0, 1):
+                assert sorted((pattern[:, axis] * spp).astype(int)) == list(range(spp))
+            assert len({(int(x * m), int(y * q)) for x, y in pattern}) == spp
+    # the kernel's scalar construction (samplers.kernels.cmj_point) against the numpy one
+    import numba
+    from samplers.kernels import cmj_point
+
+    @numba.njit
+    def points(indices, n, m, q):
+        out = np.empty((indices.shape[0], n, 2))
+        for a in range(indices.shape[0]):
+            for j in range(n):
+                out[a, j, 0], out[a, j, 1] = cmj_point(j, n, m, q, indices[a])
+        return out
+
+    indices = np.random.default_rng(0).integers(1, 2**32, 40, dtype=np.uint64)
+    for n in (1, 3, 4, 17, 64, 100, 1024):
+        m, q = samplers.balanced_factors(n, 2)
+        assert np.array_equal(points(indices, n, m, q), samplers.cmj_patterns(indices, n))

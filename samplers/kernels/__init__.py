@@ -1,0 +1,29 @@
+"""samplers' compiled routines (numba): points rebuilt from a sampler's own draws.
+
+Importing this module imports numba (about 0.3 s), so nothing else in `samplers`
+imports it at load time; the compiled forms of the registry (`CompiledForm`) load it
+when they build points, and `raytrace`'s kernels call its per-coordinate routines
+inside their loops. Each routine repeats, number for number, what the numpy sampler
+computes from the same draws:
+
+- `stratum_coordinate`: one coordinate of `uniform` or `jittered` from its uniform;
+- `owen_coordinate`: one coordinate of `sobol_owen` from its Sobol digits and seed;
+- `pmj02_points`: whole `pmj02` patterns from its 53-bit draws;
+- `coded_permutations`: permutations of up to 20 elements from their codes;
+- `philox4x32_words`: the counter-based generator of `samplers._streams` (Philox4x32-10);
+- `zsobol_points`, `dithered_points`: the screen samplers' patterns from the image's
+  draws and the pixels' coordinates;
+- `cmj_point`: one point of `cmj` from its index and its pattern's index.
+"""
+
+from __future__ import annotations
+
+from ._base import (ONE_MINUS, available, coded_permutations, jit, multijitter_points, numba,
+                    oa_points, owen_coordinate, philox4x32_words, pmj02_points, stratum_coordinate)
+from ._cmj import cmj_point, kensler_permute, kensler_randfloat
+from ._screen import dithered_points, zsobol_points
+
+__all__ = ["ONE_MINUS", "available", "cmj_point", "coded_permutations", "dithered_points", "jit",
+           "kensler_permute", "kensler_randfloat", "multijitter_points", "numba", "oa_points",
+           "owen_coordinate", "philox4x32_words", "pmj02_points", "stratum_coordinate",
+           "zsobol_points"]
