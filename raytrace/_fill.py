@@ -86,29 +86,61 @@ def _shuffle(order, draws, start, size):
         order[start + i] = held
 
 
+@_jit(inline=True)
+def _uniform(word):
+    """A 32-bit word (held in a uint64) as word * 2^-32, converted through int64: the
+    same double, and one instruction where uint64 -> float64 takes several on AVX2."""
+    return np.float64(np.int64(word)) * _WORD
+
+
+@_jit(inline=True)
+def _pixel_words(p, purpose, spp, key0, key1, words):
+    """Pixel p's Philox words of ``purpose`` for samples 0 .. spp-1 into words (4, spp).
+    A loop of nothing else: LLVM vectorises it (3-4 ns a sample), where Philox inside a
+    loop that also shuffles or keeps counters ran scalar (10-13 ns a sample)."""
+    for k in range(spp):
+        w0, w1, w2, w3 = _philox(np.uint64(k), p, np.uint64(purpose), _U0, key0, key1)
+        words[0, k] = w0
+        words[1, k] = w1
+        words[2, k] = w2
+        words[3, k] = w3
+
+
 @_jit
-def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, out_x, out_y):
+def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, out_x, out_y):
     """One pixel's multi-jittered pattern from its ``purpose`` words
     (`raytrace.streams.multijitter_stream`, number for number) into out_x, out_y."""
     draws_pi, draws_sigma, pi, sigma = ints[0], ints[1], ints[2], ints[3]
+    _pixel_words(p, purpose, spp, key0, key1, words)
+    # k % q and k % m as counters, in a loop apart from Philox's
+    k_q, k_m = 0, 0
     for k in range(spp):
-        w0, w1, w2, w3 = _philox(np.uint64(k), p, np.uint64(purpose), _U0, key0, key1)
-        out_x[k] = np.float64(w0) * _WORD
-        out_y[k] = np.float64(w1) * _WORD
-        draws_pi[k] = np.int64((w2 * np.uint64(k % q + 1)) >> np.uint64(32))
-        draws_sigma[k] = np.int64((w3 * np.uint64(k % m + 1)) >> np.uint64(32))
-        pi[k] = k % q
-        sigma[k] = k % m
+        out_x[k] = _uniform(words[0, k])
+        out_y[k] = _uniform(words[1, k])
+        draws_pi[k] = np.int64((words[2, k] * np.uint64(k_q + 1)) >> np.uint64(32))
+        draws_sigma[k] = np.int64((words[3, k] * np.uint64(k_m + 1)) >> np.uint64(32))
+        pi[k] = k_q
+        sigma[k] = k_m
+        k_q = k_q + 1 if k_q + 1 < q else 0
+        k_m = k_m + 1 if k_m + 1 < m else 0
     for i in range(m):
         _shuffle(pi, draws_pi, i * q, q)
     for j in range(q):
         _shuffle(sigma, draws_sigma, j * m, m)
     n = float(spp)
+    # x / n is x * (1 / n) exactly when n is a power of two (numpy divides)
+    inverse = 1.0 / n if spp & (spp - 1) == 0 else 0.0
     for i in range(m):
         for j in range(q):
             k = i * q + j
-            out_x[k] = min((out_x[k] + float(i * q + pi[k])) / n, ONE_MINUS)
-            out_y[k] = min((out_y[k] + float(j * m + sigma[j * m + i])) / n, ONE_MINUS)
+            x = out_x[k] + float(i * q + pi[k])
+            y = out_y[k] + float(j * m + sigma[j * m + i])
+            if inverse != 0.0:
+                out_x[k] = min(x * inverse, ONE_MINUS)
+                out_y[k] = min(y * inverse, ONE_MINUS)
+            else:
+                out_x[k] = min(x / n, ONE_MINUS)
+                out_y[k] = min(y / n, ONE_MINUS)
 
 
 @_jit
@@ -122,12 +154,14 @@ def _cmj_pattern(p, purpose, spp, m, q, key0, key1, out_x, out_y):
 
 
 @_jit(inline=True)
-def _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u):
+def _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u,
+             words):
     """Pixel p's purpose-1 words: its time uniforms into time_u and its lens and time
     padding permutations (Fisher-Yates) into lens_order[:spp] and time_order[:spp]."""
+    _pixel_words(p, 1, spp, key0, key1, words)
     for j in range(spp):
-        w0, w1, w2, _ = _philox(np.uint64(j), p, _U1, _U0, key0, key1)
-        time_u[j] = np.float64(w0) * _WORD
+        w0, w1, w2 = words[0, j], words[1, j], words[2, j]
+        time_u[j] = _uniform(w0)
         lens_order[j] = j
         time_order[j] = j
         # keep the draws of step j past spp until the shuffle reads them
@@ -141,7 +175,7 @@ def _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_or
 
 @_jit
 def fill_owen_streams(first, block, spp, scratch, pixels, key0, key1, digits, lens, has_time,
-                      permute_lens, permute_time, lens_order, time_order, time_u, t_open,
+                      permute_lens, permute_time, lens_order, time_order, time_u, words, t_open,
                       t_close):
     """Owen-scrambled Sobol groups from the render's streams
     (`raytrace.streams.owen_stream`, number for number): per pixel its five scramble
@@ -150,7 +184,8 @@ def fill_owen_streams(first, block, spp, scratch, pixels, key0, key1, digits, le
     for q_ in range(block):
         p = np.uint64(pixels[first + q_])
         if permute_lens or permute_time:
-            _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u)
+            _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u,
+                     words)
         s0, s1, s2, s3 = _philox(_U0, p, _U4, _U0, key0, key1)
         s4, _, _, _ = _philox(_U1, p, _U4, _U0, key0, key1)
         for j in range(spp):
@@ -170,8 +205,8 @@ def fill_owen_streams(first, block, spp, scratch, pixels, key0, key1, digits, le
 @_jit
 def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
                  scales, lens, has_time, permute_lens, permute_time, lens_order, time_order,
-                 time_u, patterned_pixel, patterned_lens, m, q, hashed, patterns, ints, t_open,
-                 t_close):
+                 time_u, patterned_pixel, patterned_lens, m, q, hashed, patterns, ints, words,
+                 t_open, t_close):
     """Uniform, jittered or multi-jittered groups from the render's Philox streams
     (`raytrace.streams.stream_samples`, number for number): per pixel the purpose-1
     words (time uniforms, Fisher-Yates draws of both padding permutations) and the
@@ -181,38 +216,39 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
     for q_ in range(block):
         p = np.uint64(pixels[first + q_])
         if has_time or permute_lens or permute_time:
-            _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u)
+            _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u,
+                     words)
         if patterned_pixel:
             if hashed:
                 _cmj_pattern(p, 2, spp, m, q, key0, key1, patterns[0], patterns[1])
             else:
-                _multijitter_pattern(p, 2, spp, m, q, key0, key1, ints, patterns[0], patterns[1])
+                _multijitter_pattern(p, 2, spp, m, q, key0, key1, ints, words, patterns[0], patterns[1])
         if lens and patterned_lens:
             if hashed:
                 _cmj_pattern(p, 3, spp, m, q, key0, key1, patterns[2], patterns[3])
             else:
-                _multijitter_pattern(p, 3, spp, m, q, key0, key1, ints, patterns[2], patterns[3])
+                _multijitter_pattern(p, 3, spp, m, q, key0, key1, ints, words, patterns[2], patterns[3])
+        if stratified_words:
+            _pixel_words(p, 0, spp, key0, key1, words)
         for j in range(spp):
             k = q_ * spp + j
-            w0, w1, w2, w3 = _U0, _U0, _U0, _U0
-            if stratified_words:
-                w0, w1, w2, w3 = _philox(np.uint64(j), p, _U0, _U0, key0, key1)
+            w0, w1, w2, w3 = words[0, j], words[1, j], words[2, j], words[3, j]
             # written out for both groups: an inlined helper for the pair made this loop
             # three times slower (72.7 against 23.8 M rays/s, uniform, 16 spp, fresh caches)
             if patterned_pixel:
                 scratch[0, k] = patterns[0, j]
                 scratch[1, k] = patterns[1, j]
             else:
-                scratch[0, k] = _stratum(np.float64(w0) * _WORD, cells[0, j], counts[0], scales[0], jittered)
-                scratch[1, k] = _stratum(np.float64(w1) * _WORD, cells[1, j], counts[1], scales[1], jittered)
+                scratch[0, k] = _stratum(_uniform(w0), cells[0, j], counts[0], scales[0], jittered)
+                scratch[1, k] = _stratum(_uniform(w1), cells[1, j], counts[1], scales[1], jittered)
             if lens:
                 i = lens_order[j] if permute_lens else j
                 if patterned_lens:
                     scratch[2, k] = patterns[2, i]
                     scratch[3, k] = patterns[3, i]
                 else:
-                    scratch[2, k] = _stratum(np.float64(w2) * _WORD, cells[2, i], counts[2], scales[2], jittered)
-                    scratch[3, k] = _stratum(np.float64(w3) * _WORD, cells[3, i], counts[3], scales[3], jittered)
+                    scratch[2, k] = _stratum(_uniform(w2), cells[2, i], counts[2], scales[2], jittered)
+                    scratch[3, k] = _stratum(_uniform(w3), cells[3, i], counts[3], scales[3], jittered)
             scratch[4, k] = t_open
             if has_time:
                 i = time_order[j] if permute_time else j

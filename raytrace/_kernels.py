@@ -277,6 +277,8 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
     # one pixel's multi-jittered pixel and lens patterns, and their permutations' work
     patterns = np.zeros((4, spp)) if patterned_pixel or patterned_lens else np.zeros((4, 1))
     ints = np.zeros((4, spp), dtype=np.int64) if patterned_pixel or patterned_lens else np.zeros((4, 1), dtype=np.int64)
+    # one pixel's Philox words, computed in a loop of their own (which LLVM vectorises)
+    words = np.zeros((4, spp), dtype=np.uint64)
     for first in range(0, count, per_block):
         block = min(per_block, count - first)
         if source == SOURCE_SAMPLES:
@@ -292,12 +294,12 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
         elif source == SOURCE_OWEN_STREAMS:
             _fill_owen_streams(first, block, spp, scratch, pixels, key0, key1, digits, lens,
                                has_time, permute_lens, permute_time, stream_lens, stream_time,
-                               stream_u, t_open, t_close)
+                               stream_u, words, t_open, t_close)
         else:
             _fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
                           scales, lens, has_time, permute_lens, permute_time, stream_lens,
                           stream_time, stream_u, patterned_pixel, patterned_lens, mj_columns,
-                          mj_rows, hashed, patterns, ints, t_open, t_close)
+                          mj_rows, hashed, patterns, ints, words, t_open, t_close)
         for q in range(block):
             col = float(pixels[first + q] % columns)
             row = float(pixels[first + q] // columns)
