@@ -8,6 +8,7 @@ import statistics
 import time
 import zlib
 import os
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -152,6 +153,145 @@ def _row(name, spp, strategy, images, seconds, reference, pixels, corr, rays):
     return row
 
 
+@dataclass(frozen=True)
+class TablePlan:
+    """What an error table will run, checked before any work (`plan_table`): the scene,
+    its cases (sampler, spp, strategy), ``trials`` per case and the jobs (one render
+    each, seeded by `case_seed`), the workers and the samplers left out and why."""
+    scene: object
+    names: list
+    spps: list
+    cases: list
+    trials: int
+    seed: int
+    strategies: tuple
+    budget: int
+    adaptive: tuple
+    workers: int
+    left_out: list
+    jobs: list
+
+
+def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFAULT_TRIALS, *,
+               seed=0, strategies=("shuffled",), workers=None, adaptive=(), budget=None):
+    """The `TablePlan` of an error table (the arguments of `error_table`); every
+    ValueError of bad input is raised here, before any render."""
+    import raytrace
+    import samplers as samplers_pkg
+    from samplers import check_int
+
+    scene = raytrace.load_scene(scene)
+    trials = check_int(trials, "trials", minimum=2)
+    spps = [check_int(s, "spp") for s in spps]
+    if not spps:
+        raise ValueError("spp must name at least one sample count")
+    for what, values in (("spp", spps), ("strategies", list(strategies)),
+                         ("samplers", list(samplers or ()))):
+        if len(set(values)) != len(values):
+            twice = next(v for v in values if values.count(v) > 1)
+            raise ValueError(f"{what} names {twice} twice (duplicate rows); give each once")
+    for strategy in strategies:
+        if strategy not in raytrace.STRATEGIES:
+            raise ValueError(f"strategy must be one of {raytrace.STRATEGIES}, got {strategy!r} "
+                             "(adaptive rows come from adaptive=, --adaptive on the command line)")
+    left_out = []
+    if samplers is None:
+        names = applicable_samplers(scene, spps, strategies[0], left_out)
+    else:
+        names = list(samplers)
+        for name in names:
+            samplers_pkg.info(name)
+    if not names:
+        raise ValueError("no sampler applies to this scene and these sample counts")
+    cases = [(name, spp, strategy) for name in names for spp in spps for strategy in strategies]
+    for case in cases:                       # every error before any work starts
+        check_case(scene, *case)
+    budget = spps[0] if budget is None else check_int(budget, "budget")
+    for kind in adaptive:
+        if kind not in ADAPTIVE:
+            raise ValueError(f"adaptive must be one of {list(ADAPTIVE)}, got {kind!r}")
+        _check_adaptive(scene, ADAPTIVE[kind], budget)
+        cases.append((ADAPTIVE[kind], budget, "adaptive"))
+    workers = (os.cpu_count() or 1) if workers is None else check_int(workers, "workers")
+    _check_table_memory(scene, cases, trials, workers)
+    jobs = [(scene, name, spp, strategy, case_seed(seed, name, spp, strategy, t))
+            for name, spp, strategy in cases for t in range(trials)]
+    return TablePlan(scene, names, spps, cases, trials, seed, tuple(strategies), budget,
+                     tuple(adaptive), workers, left_out, jobs)
+
+
+def run_plan(plan, progress=None, *, cancelled=None):
+    """Every job of ``plan``: a list of (image, seconds, rays per pixel). ``cancelled``,
+    a callable, is asked between jobs (on one worker) and stops the run with
+    `Cancelled` when it says True."""
+    import raytrace
+
+    from ._pool import process_pool
+    from ._progress import progress_bar
+
+    # the whole table's rays decide the engine, not one render's: loaded here, before the
+    # workers fork, the compiled kernels serve every render (2-4x numpy's rays per second)
+    columns, rows_ = plan.scene.camera.resolution
+    raytrace.prefer_compiled(columns * rows_ * sum(job[2] for job in plan.jobs))
+    bar = progress_bar(len(plan.jobs), progress, label=f"samplab table {plan.scene.name}")
+    results = []
+    try:
+        if plan.workers == 1:
+            for job in plan.jobs:
+                if cancelled is not None and cancelled():
+                    raise Cancelled("a newer request replaced this table")
+                results.append(_trial(job))
+                bar.update()
+        else:
+            with process_pool(plan.workers) as pool:
+                for result in pool.imap(_trial, plan.jobs, chunksize=max(1, plan.trials // 4)):
+                    results.append(result)
+                    bar.update()
+    finally:
+        bar.close()
+    return results
+
+
+class Cancelled(Exception):
+    """A run stopped because a newer request replaced it (`run_plan(cancelled=)`)."""
+
+
+def table_rows(plan, results, reference, *, adaptive_blur=False):
+    """The rows of ``plan``'s cases from its results (`run_plan`) and the reference."""
+    from .variance import adaptive_blur as blur
+
+    scene, trials = plan.scene, plan.trials
+    pixels = scene.camera.resolution[0] * scene.camera.resolution[1]
+    rows = []
+    for index, (name, spp, strategy) in enumerate(plan.cases):
+        chunk = results[index * trials:(index + 1) * trials]
+        images = np.stack([image for image, _, _ in chunk])
+        seconds = [s for _, s, _ in chunk]
+        rays = float(np.mean([r for _, _, r in chunk]))
+        corr = math.nan if strategy == "adaptive" else _sample_correlation(scene, name, spp,
+                                                                            strategy, plan.seed)
+        rows.append(_row(name, spp, strategy, images, seconds, reference, pixels, corr, rays))
+        if adaptive_blur and strategy != "adaptive":
+            variance = images.var(axis=0, ddof=1)
+            blurred = np.stack([blur(image, variance) for image in images])
+            rows.append(_row(f"{name}+blur", spp, strategy, blurred, seconds, reference, pixels,
+                             corr, rays))
+    return rows
+
+
+def case_row(scene, sampler, spp, strategy="shuffled", trials=DEFAULT_TRIALS, *, seed=0,
+             reference=None, cancelled=None):
+    """One row of the error table (the row `error_table` gives for this sampler, spp,
+    strategy, trials and seed), computed alone on one worker; returns (row, the trials'
+    images). ``reference`` spares recomputing the scene's reference."""
+    import raytrace
+
+    plan = plan_table(scene, [sampler], [spp], trials, seed=seed, strategies=(strategy,), workers=1)
+    reference = raytrace.reference(plan.scene) if reference is None else reference
+    results = run_plan(plan, False, cancelled=cancelled)
+    return table_rows(plan, results, reference)[0], np.stack([image for image, _, _ in results])
+
+
 def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFAULT_TRIALS,
                 *, seed=0, strategies=("shuffled",), workers=None, adaptive_blur=False,
                 adaptive=(), budget=None, progress=None):
@@ -188,87 +328,17 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
         ``{"scene", "arguments", "versions", "reference": {...}, "rows": [...]}``.
     """
     import raytrace
-    import samplers as samplers_pkg
     import scipy
-    from samplers import check_int
 
     from . import __version__
-    from ._pool import process_pool
-    from ._progress import progress_bar
-    from .variance import adaptive_blur as blur
 
-    scene = raytrace.load_scene(scene)
-    trials = check_int(trials, "trials", minimum=2)
-    spps = [check_int(s, "spp") for s in spps]
-    if not spps:
-        raise ValueError("spp must name at least one sample count")
-    for what, values in (("spp", spps), ("strategies", list(strategies)),
-                         ("samplers", list(samplers or ()))):
-        if len(set(values)) != len(values):
-            twice = next(v for v in values if values.count(v) > 1)
-            raise ValueError(f"{what} names {twice} twice (duplicate rows); give each once")
-    for strategy in strategies:
-        if strategy not in raytrace.STRATEGIES:
-            raise ValueError(f"strategy must be one of {raytrace.STRATEGIES}, got {strategy!r} "
-                             "(adaptive rows come from adaptive=, --adaptive on the command line)")
-    left_out = []
-    if samplers is None:
-        names = applicable_samplers(scene, spps, strategies[0], left_out)
-    else:
-        names = list(samplers)
-        for name in names:
-            samplers_pkg.info(name)
-    if not names:
-        raise ValueError("no sampler applies to this scene and these sample counts")
-    cases = [(name, spp, strategy) for name in names for spp in spps for strategy in strategies]
-    for case in cases:                       # every error before any work starts
-        check_case(scene, *case)
-    budget = spps[0] if budget is None else check_int(budget, "budget")
-    for kind in adaptive:
-        if kind not in ADAPTIVE:
-            raise ValueError(f"adaptive must be one of {list(ADAPTIVE)}, got {kind!r}")
-        _check_adaptive(scene, ADAPTIVE[kind], budget)
-        cases.append((ADAPTIVE[kind], budget, "adaptive"))
-    workers = (os.cpu_count() or 1) if workers is None else check_int(workers, "workers")
-    _check_table_memory(scene, cases, trials, workers)
-
+    plan = plan_table(scene, samplers, spps, trials, seed=seed, strategies=strategies,
+                      workers=workers, adaptive=adaptive, budget=budget)
+    scene, names, spps, trials, budget = plan.scene, plan.names, plan.spps, plan.trials, plan.budget
     reference = raytrace.reference(scene)
-    jobs = [(scene, name, spp, strategy, case_seed(seed, name, spp, strategy, t))
-            for name, spp, strategy in cases for t in range(trials)]
-    # the whole table's rays decide the engine, not one render's: loaded here, before the
-    # workers fork, the compiled kernels serve every render (2-4x numpy's rays per second)
-    columns, rows_ = scene.camera.resolution
-    raytrace.prefer_compiled(columns * rows_ * sum(job[2] for job in jobs))
-    bar = progress_bar(len(jobs), progress, label=f"samplab table {scene.name}")
-    results = []
-    try:
-        if workers == 1:
-            for job in jobs:
-                results.append(_trial(job))
-                bar.update()
-        else:
-            with process_pool(workers) as pool:
-                for result in pool.imap(_trial, jobs, chunksize=max(1, trials // 4)):
-                    results.append(result)
-                    bar.update()
-    finally:
-        bar.close()
-
-    pixels = scene.camera.resolution[0] * scene.camera.resolution[1]
-    rows = []
-    for index, (name, spp, strategy) in enumerate(cases):
-        chunk = results[index * trials:(index + 1) * trials]
-        images = np.stack([image for image, _, _ in chunk])
-        seconds = [s for _, s, _ in chunk]
-        rays = float(np.mean([r for _, _, r in chunk]))
-        corr = math.nan if strategy == "adaptive" else _sample_correlation(scene, name, spp,
-                                                                            strategy, seed)
-        rows.append(_row(name, spp, strategy, images, seconds, reference, pixels, corr, rays))
-        if adaptive_blur and strategy != "adaptive":
-            variance = images.var(axis=0, ddof=1)
-            blurred = np.stack([blur(image, variance) for image in images])
-            rows.append(_row(f"{name}+blur", spp, strategy, blurred, seconds, reference, pixels,
-                             corr, rays))
+    results = run_plan(plan, progress)
+    rows = table_rows(plan, results, reference, adaptive_blur=adaptive_blur)
+    left_out = plan.left_out
     return {
         "scene": scene.name,
         "arguments": {"scene": scene.source or scene.name, "samplers": names, "spp": spps,

@@ -225,3 +225,18 @@ def test_samplers_the_table_leaves_out_are_named_with_the_reason():
     assert "Left out (no sampler named): " in to_markdown(result)
     named = error_table("checker-front", ["uniform"], [8], 2, workers=1, progress=False)
     assert named["left_out"] == []
+
+
+def test_one_row_alone_is_the_tables_row():
+    """`case_row` (the explorer's row, plan / run / rows of one case) gives the numbers
+    the whole table gives for that case (all but the timings)."""
+    from analysis.table import case_row, error_table
+
+    table = error_table("checker-tilted", ["jittered", "uniform"], [4], 3, seed=5, workers=1,
+                        progress=False)
+    row, images = case_row("checker-tilted", "uniform", 4, "shuffled", 3, seed=5)
+    expected = next(r for r in table["rows"] if r["sampler"] == "uniform")
+    timed = {"seconds", "rays_per_s", "efficiency"}
+    assert images.shape[0] == 3
+    assert {k: v for k, v in row.items() if k not in timed} == \
+        {k: v for k, v in expected.items() if k not in timed}
