@@ -9,17 +9,31 @@ SOURCES := $(shell find samplers raytrace analysis -name '*.py' -o -name '*.toml
 PEERS  := .venv-peers
 LLVM19 := /usr/lib/$(shell uname -m)-linux-gnu/libLLVM-19.so
 
-.PHONY: demo test lab bench bench-peers clean
+.PHONY: demo test lab explore chromium bench bench-peers clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
-# the developers' install: editable, with the test extras
+# the developers' install: editable, with the test extras, and Debian's chromium for the
+# explorer's browser test (`playwright install` cannot download a browser here)
 $(STAMP): $(BIN)/python pyproject.toml
-	$(BIN)/python -m pip install --quiet -e '.[test]'
+	$(BIN)/python -m pip install --quiet -e '.[test,explore]'
+	@$(MAKE) --no-print-directory chromium
 	rm -f $(DEMO_STAMP)
 	touch $(STAMP)
+
+chromium:
+	@if ! command -v chromium >/dev/null 2>&1; then \
+	  echo "make: Debian's chromium is missing; installing it with apt-get"; \
+	  apt-get install -y chromium >/dev/null || { apt-get update >/dev/null && apt-get install -y chromium >/dev/null; } || \
+	  { echo "make: could not install chromium (as root: apt-get install chromium)"; exit 1; }; \
+	fi
+
+# the explorer page on a local port (opens the browser; EXPLORE_ARGS="--no-browser --port 5006")
+explore: $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[explore]'
+	$(BIN)/samplab explore $(EXPLORE_ARGS)
 
 # a newcomer's install is a user's: the built package, as a wheel would install it (no
 # editable install's warning about the flat layout); where the developers' editable
@@ -51,6 +65,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/sweep.py
 	$(BIN)/python benchmarks/pointset.py
 	$(BIN)/python benchmarks/tour.py
+	$(BIN)/python benchmarks/explore.py
 
 # samplab against Mitsuba 3 (issue 7), in its own environment; not part of `make test`.
 # drjit's LLVM backend needs LLVM 19 (14 is refused as too old, 15 crashes on the first

@@ -8,10 +8,10 @@ import pytest
 NOTEBOOKS = sorted((Path(__file__).parents[1] / "notebooks").glob("*.ipynb"))
 
 
-def test_there_are_five_lecture_notebooks():
+def test_there_are_six_lecture_notebooks():
     assert [p.stem for p in NOTEBOOKS] == ["01-camera", "02-stratification",
                                             "03-pixel-and-lens", "04-speed-vs-accuracy",
-                                            "05-explain"]
+                                            "05-explain", "06-explore"]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
@@ -38,6 +38,9 @@ def test_runs_top_to_bottom(path, monkeypatch):
     for cell in drawing:
         kinds = {kind for out in cell.outputs for kind in out.get("data", {})}
         assert kinds & {"image/png", "image/gif"}, cell.source[:80]
+    if path.stem == "06-explore":                         # the page itself, as Panel shows it
+        kinds = {kind for out in book.cells[1].outputs for kind in out.get("data", {})}
+        assert any("holoviews" in kind or kind == "text/html" for kind in kinds), kinds
     if path.stem == "03-pixel-and-lens":
         kinds = {kind for c in book.cells for out in c.get("outputs", []) for kind in out.get("data", {})}
         assert "image/gif" in kinds                       # the focus sweep itself

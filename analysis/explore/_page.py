@@ -1,0 +1,232 @@
+"""The explorer's page (Panel on Bokeh): widgets, two sampler columns, the table.
+
+Work runs off the page's event loop (an executor thread; the callback awaits it), and a
+newer request replaces an older one: each change takes a new generation number, the
+older computation stops between trials (`analysis.table.run_plan(cancelled=)`) and
+its results are dropped. Errors of the user's input are one line on the page.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import html
+import itertools
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from ._compute import (DEFAULTS, PERIODOGRAM_K, RESOLUTIONS, TABLE_COLUMNS, compute_side,
+                       row_cells, scene_at, what_changed)
+
+_executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="samplab-explore")
+SIZE = 190                     # pixels of a plot's frame: both samplers fit 1280 x 720
+
+
+def _image_figure(title, palette, low, high, *, log=False, colour_bar=True):
+    from bokeh.models import ColorBar, ColumnDataSource, LinearColorMapper, LogColorMapper
+    from bokeh.plotting import figure
+
+    mapper = (LogColorMapper if log else LinearColorMapper)(palette=palette, low=low, high=high)
+    source = ColumnDataSource({"image": [np.zeros((1, 1))], "dw": [1], "dh": [1]})
+    fig = figure(title=title, frame_width=SIZE, frame_height=SIZE, toolbar_location=None,
+                 x_range=(0, 1), y_range=(0, 1))
+    fig.image(image="image", x=0, y=0, dw="dw", dh="dh", color_mapper=mapper, source=source)
+    fig.axis.visible = False
+    fig.grid.visible = False
+    if colour_bar:
+        fig.add_layout(ColorBar(color_mapper=mapper, width=10), "right")
+    return fig, source, mapper
+
+
+def _pattern_figure(title):
+    from bokeh.models import ColumnDataSource
+    from bokeh.plotting import figure
+
+    fig = figure(title=title, frame_width=SIZE, frame_height=SIZE, toolbar_location=None,
+                 x_range=(0, 1), y_range=(0, 1))
+    lines = ColumnDataSource({"x0": [], "y0": [], "x1": [], "y1": [], "color": [], "width": []})
+    points = ColumnDataSource({"x": [], "y": []})
+    fig.segment("x0", "y0", "x1", "y1", source=lines, color="color", line_width="width")
+    fig.scatter("x", "y", source=points, size=6, color="#c33")
+    fig.grid.visible = False
+    return fig, lines, points
+
+
+class Column:
+    """The pictures of one sampler: render, signed error, pattern with strata, periodogram."""
+
+    def __init__(self, label, error_mapper=None):
+        from bokeh.palettes import Greys256, RdBu11, Viridis256, interp_palette
+
+        diverging = interp_palette(RdBu11[::-1], 255)
+        self.label = label
+
+        self.render, self.render_source, _ = _image_figure(f"{label}: render", Greys256, 0, 1)
+        if error_mapper is None:
+            self.error, self.error_source, self.error_mapper = _image_figure(
+                f"{label}: render − exact", diverging, -0.1, 0.1)
+        else:                                     # the other column's mapper: one colour scale
+            from bokeh.models import ColorBar
+
+            self.error, self.error_source, _ = _image_figure(
+                f"{label}: render − exact", diverging, -0.1, 0.1, colour_bar=False)
+            self.error.renderers[0].glyph.color_mapper = error_mapper
+            self.error.add_layout(ColorBar(color_mapper=error_mapper, width=10), "right")
+            self.error_mapper = error_mapper
+        self.pattern, self.lines, self.points = _pattern_figure(f"{label}: one pixel's samples")
+        self.spectrum, self.spectrum_source, _ = _image_figure(
+            f"{label}: mean periodogram", Viridis256, 0.01, 10.0, log=True)
+
+    def figures(self):
+        return [self.render, self.error, self.pattern, self.spectrum]
+
+    def layout(self):
+        import panel as pn
+
+        panes = [pn.pane.Bokeh(f) for f in self.figures()]
+        return pn.Column(pn.Row(*panes[:2]), pn.Row(*panes[2:]))
+
+    def show(self, side):
+        rows, columns = side.render.shape
+        aspect = {"dw": [1.0], "dh": [rows / columns]}
+        for fig in (self.render, self.error):        # square pixels
+            fig.y_range.end = rows / columns
+            fig.frame_height = max(1, round(SIZE * rows / columns))
+        self.render.title.text = f"{self.label} {side.sampler}: render"
+        self.error.title.text = f"{self.label}: render − exact"
+        self.spectrum.title.text = f"{self.label}: mean periodogram"
+        self.render_source.data = {"image": [np.flipud(np.clip(side.render, 0, 1))], **aspect}
+        self.error_source.data = {"image": [np.flipud(side.error)], **aspect}
+        spectrum = side.periodogram.copy()
+        spectrum[PERIODOGRAM_K, PERIODOGRAM_K] = 1.0                # the DC term is n: masked
+        self.spectrum_source.data = {"image": [np.clip(spectrum.T, 0.01, 10.0)], "dw": [1.0],
+                                     "dh": [1.0]}
+        n = len(side.pattern)
+        cuts = []                      # Latin intervals light, the claimed grid dark
+        if side.strata.latin and n <= 64:
+            cuts += [(t, 0, t, 1, "#d5dae0", 1) for t in np.arange(1, n) / n]
+            cuts += [(0, t, 1, t, "#d5dae0", 1) for t in np.arange(1, n) / n]
+        cuts += [(t, 0, t, 1, "#35608a", 1.5) for t in np.arange(1, side.strata.columns) / side.strata.columns]
+        cuts += [(0, t, 1, t, "#35608a", 1.5) for t in np.arange(1, side.strata.rows) / side.strata.rows]
+        keys = ("x0", "y0", "x1", "y1", "color", "width")
+        self.lines.data = dict(zip(keys, map(list, zip(*cuts)))) if cuts else {k: [] for k in keys}
+        self.points.data = {"x": side.pattern[:, 0].tolist(), "y": side.pattern[:, 1].tolist()}
+        self.pattern.title.text = (f"{self.label}: samples"
+                                   + (f" ({side.strata.claim})" if side.strata.claim else ""))
+
+
+def table_html(sides, uniform_row):
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in TABLE_COLUMNS)
+    body = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row_cells(s.row, uniform_row))
+                   + "</tr>" for s in sides)
+    style = ("<style>.samplab-table td, .samplab-table th {padding: 2px 12px; text-align: right;"
+             " border-bottom: 1px solid #ccc} .samplab-table {font-size: 15px;"
+             " border-collapse: collapse}</style>")
+    return (f'{style}<table class="samplab-table">'
+            f"<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>")
+
+
+def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolution=None,
+          trials=None):
+    """The explorer as a Panel layout (in a notebook, or served by `samplab explore`)."""
+    import panel as pn
+    import raytrace
+
+    from ..table import Cancelled
+
+    options = {**DEFAULTS, **{k: v for k, v in dict(
+        scene=scene, samplers=samplers, spp=spp, strategy=strategy, seed=seed,
+        resolution=resolution, trials=trials).items() if v is not None}}
+    import samplers as samplers_pkg
+
+    names = samplers_pkg.names()
+    w_scene = pn.widgets.AutocompleteInput(name="Scene (built-in or scene file)", value=options["scene"],
+                                           options=raytrace.builtin_scenes(), restrict=False,
+                                           min_characters=0, case_sensitive=False, width=260)
+    w_left = pn.widgets.AutocompleteInput(name="Sampler A", value=options["samplers"][0],
+                                          options=names, restrict=False, min_characters=0, width=160)
+    w_right = pn.widgets.AutocompleteInput(name="Sampler B", value=options["samplers"][1],
+                                           options=names, restrict=False, min_characters=0, width=160)
+    w_spp = pn.widgets.IntInput(name="spp", value=int(options["spp"]), start=1, width=90)
+    w_strategy = pn.widgets.Select(name="Strategy", value=options["strategy"],
+                                   options=list(raytrace.STRATEGIES), width=110)
+    w_seed = pn.widgets.IntInput(name="Seed", value=int(options["seed"]), start=0, width=90)
+    w_resolution = pn.widgets.Select(name="Width (px)", value=int(options["resolution"]),
+                                     options=list(RESOLUTIONS), width=100)
+    w_trials = pn.widgets.IntInput(name="Trials", value=int(options["trials"]), start=2, end=64,
+                                   width=80)
+    widgets = [w_scene, w_left, w_right, w_spp, w_strategy, w_seed, w_resolution, w_trials]
+
+    left = Column("A")
+    right = Column("B", error_mapper=left.error_mapper)
+    status = pn.pane.HTML('<span class="samplab-status">computing...</span>', width=520)
+    changed = pn.pane.HTML("", width=520, styles={"font-size": "15px"})
+    table = pn.pane.HTML("", width=700)
+    generation = itertools.count()
+    latest = [0]
+
+    def compute(request, mine):
+        def cancelled():
+            return latest[0] != mine
+        scene_ = scene_at(request["scene"], request["resolution"])
+        sides = [compute_side(scene_, name, request["spp"], request["strategy"], request["seed"],
+                              request["trials"], cancelled=cancelled)
+                 for name in (request["left"], request["right"])]
+        uniform = next((s.row for s in sides if s.sampler == "uniform" and s.strategy == sides[0].strategy), None)
+        if uniform is None:
+            uniform = compute_side(scene_, "uniform", request["spp"], sides[0].strategy,
+                                   request["seed"], request["trials"], cancelled=cancelled).row
+        return sides, uniform
+
+    async def update(*_):
+        doc = pn.state.curdoc
+        mine = next(generation) + 1
+        latest[0] = mine
+        request = {"scene": w_scene.value.strip(), "left": w_left.value, "right": w_right.value,
+                   "spp": w_spp.value, "strategy": w_strategy.value, "seed": w_seed.value,
+                   "resolution": w_resolution.value, "trials": w_trials.value}
+        status.object = f'<span class="samplab-status" data-request="{mine}">computing...</span>'
+        loop = asyncio.get_running_loop()
+        try:
+            sides, uniform = await loop.run_in_executor(_executor, compute, request, mine)
+        except Cancelled:
+            return
+        except (ValueError, TypeError, OSError) as exc:
+            if latest[0] == mine:
+                message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+                status.object = (f'<span class="samplab-error" data-request="{mine}" '
+                                 f'style="color:#b00">{html.escape(message)}</span>')
+            return
+        if latest[0] != mine:
+            return                                       # a newer request replaced this one
+
+        def apply():
+            if latest[0] != mine:
+                return
+            span = max(float(np.abs(s.error).max()) for s in sides) or 1.0
+            left.error_mapper.update(low=-span, high=span)
+            for column, side in zip((left, right), sides):
+                column.show(side)
+            changed.object = f'<span class="samplab-changed">{html.escape(what_changed(*sides))}</span>'
+            table.object = table_html(sides, uniform)
+            status.object = (f'<span class="samplab-status samplab-done" data-request="{mine}">'
+                             f'done: {html.escape(request["scene"])}, '
+                             f'{request["resolution"]} px wide, seed {request["seed"]}</span>')
+
+        # Bokeh models change only under the document's lock: on the next tick of a served
+        # page, at once in a notebook
+        if doc is not None and doc.session_context is not None:
+            doc.add_next_tick_callback(apply)
+        else:
+            apply()
+
+    for widget in widgets:
+        widget.param.watch(update, "value")
+    header = pn.pane.HTML("<h2 style='margin:0'>samplab explore</h2>", height=30)
+    controls = pn.Row(*widgets, sizing_mode="stretch_width")
+    pictures = pn.Row(left.layout(), pn.Spacer(width=20), right.layout())
+    layout = pn.Column(header, controls, pn.Row(table, pn.Column(changed, status)), pictures,
+                       sizing_mode="stretch_width")
+    pn.state.onload(update)
+    layout._samplab_update = update        # for notebooks and tests: run one update now
+    return layout

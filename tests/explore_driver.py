@@ -1,0 +1,114 @@
+"""Drives `samplab explore` in Debian's Chromium through Playwright (tests and benchmarks).
+
+`playwright install` cannot download a browser on these machines, so the browser is
+the system's `chromium` (installed by `make test` / `make explore`).
+"""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import time
+from contextlib import contextmanager
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+INPUTS = ("scene", "left", "right", "spp", "seed", "trials")      # the page's text inputs, in order
+
+
+def chromium_path():
+    path = shutil.which("chromium") or shutil.which("chromium-browser")
+    if path is None:
+        raise RuntimeError("Debian's chromium is missing: `make test` installs it "
+                           "(apt-get install chromium)")
+    return path
+
+
+@contextmanager
+def served(*args):
+    """`samplab explore --no-browser ARGS` in a subprocess: yields (url, process); once
+    stopped, ``process.stderr_text`` holds what it wrote on stderr."""
+    process = subprocess.Popen([sys.executable, "-m", "analysis.cli", "explore", "--no-browser", *args],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    try:
+        url = process.stdout.readline().strip()
+        if not url.startswith("http://"):
+            raise RuntimeError(f"samplab explore did not start: {url!r} {process.stderr.read()}")
+        yield url, process
+    finally:
+        process.terminate()
+        try:
+            process.wait(10)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+        process.stderr_text = process.stderr.read()
+        process.stdout.close()
+        process.stderr.close()
+
+
+@contextmanager
+def browser_page(url, width=1280, height=720):
+    """A headless Chromium page on ``url``, its first table shown; yields (page, requests)."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=chromium_path(),
+                                             args=["--no-sandbox", "--headless=new"])
+        try:
+            page = browser.new_page(viewport={"width": width, "height": height})
+            requests = []
+            page.on("request", lambda request: requests.append(request.url))
+            page.goto(url)
+            page.locator("table.samplab-table").wait_for(timeout=60000)
+            yield page, requests
+        finally:
+            browser.close()
+
+
+def request_number(page):
+    """The number of the page's latest request (its status line's data-request)."""
+    status = page.locator(".samplab-status, .samplab-error").first
+    return int(status.get_attribute("data-request") or 0)
+
+
+def set_input(page, which, value):
+    """Type ``value`` into one of the page's text inputs (`INPUTS`) and commit it (Enter);
+    returns the request number before it, for `settled`."""
+    before = request_number(page)
+    box = page.locator("input").nth(INPUTS.index(which))
+    box.fill(str(value))
+    box.press("Enter")
+    return before
+
+
+def settled(page, after, timeout=30.0):
+    """Seconds until a request later than ``after`` has finished (done or error), and
+    whether it failed."""
+    start = time.perf_counter()
+    while time.perf_counter() - start < timeout:
+        done = page.locator(".samplab-done, .samplab-error")
+        if done.count():
+            number = int(done.first.get_attribute("data-request") or 0)
+            if number > after:
+                return time.perf_counter() - start, done.first.get_attribute("class") == "samplab-error"
+        time.sleep(0.005)
+    raise TimeoutError(f"no request after #{after} finished within {timeout} s")
+
+
+def row_cells(page, sampler, spp):
+    """The cells of the table's row of ``sampler`` at ``spp`` (None if absent)."""
+    rows = page.locator("table.samplab-table tbody tr")
+    for i in range(rows.count()):
+        cells = rows.nth(i).locator("td").all_inner_texts()
+        if cells[0] == sampler and cells[1] == str(spp):
+            return cells
+    return None
+
+
+def change(page, which, value, timeout=30.0):
+    """Set an input and wait for its request: (seconds, error message or None)."""
+    before = set_input(page, which, value)
+    seconds, failed = settled(page, before, timeout)
+    return seconds, page.locator(".samplab-error").inner_text() if failed else None
