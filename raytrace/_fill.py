@@ -109,32 +109,37 @@ def _pixel_words(p, purpose, spp, key0, key1, words):
 @_jit
 def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, out_x, out_y):
     """One pixel's multi-jittered pattern from its ``purpose`` words
-    (`raytrace.streams.multijitter_stream`, number for number) into out_x, out_y."""
-    draws_pi, draws_sigma, pi, sigma = ints[0], ints[1], ints[2], ints[3]
+    (`raytrace.streams.multijitter_stream`, number for number) into out_x, out_y: pi_i's
+    Fisher-Yates step s reads word 2 of sample i q + s, sigma_j's word 3 of j m + s."""
+    pi, sigma = ints[2], ints[3]
     _pixel_words(p, purpose, spp, key0, key1, words)
-    # k % q and k % m as counters, in a loop apart from Philox's
-    k_q, k_m = 0, 0
-    for k in range(spp):
-        out_x[k] = _uniform(words[0, k])
-        out_y[k] = _uniform(words[1, k])
-        draws_pi[k] = np.int64((words[2, k] * np.uint64(k_q + 1)) >> np.uint64(32))
-        draws_sigma[k] = np.int64((words[3, k] * np.uint64(k_m + 1)) >> np.uint64(32))
-        pi[k] = k_q
-        sigma[k] = k_m
-        k_q = k_q + 1 if k_q + 1 < q else 0
-        k_m = k_m + 1 if k_m + 1 < m else 0
+    # the shuffles read their bounded draws straight from the words (no pass of their own)
     for i in range(m):
-        _shuffle(pi, draws_pi, i * q, q)
+        start = i * q
+        for s in range(q):
+            pi[start + s] = s
+        for s in range(q - 1, 0, -1):
+            r = np.int64((words[2, start + s] * np.uint64(s + 1)) >> np.uint64(32))
+            held = pi[start + r]
+            pi[start + r] = pi[start + s]
+            pi[start + s] = held
     for j in range(q):
-        _shuffle(sigma, draws_sigma, j * m, m)
+        start = j * m
+        for s in range(m):
+            sigma[start + s] = s
+        for s in range(m - 1, 0, -1):
+            r = np.int64((words[3, start + s] * np.uint64(s + 1)) >> np.uint64(32))
+            held = sigma[start + r]
+            sigma[start + r] = sigma[start + s]
+            sigma[start + s] = held
     n = float(spp)
     # x / n is x * (1 / n) exactly when n is a power of two (numpy divides)
     inverse = 1.0 / n if spp & (spp - 1) == 0 else 0.0
     for i in range(m):
         for j in range(q):
             k = i * q + j
-            x = out_x[k] + float(i * q + pi[k])
-            y = out_y[k] + float(j * m + sigma[j * m + i])
+            x = _uniform(words[0, k]) + float(i * q + pi[k])
+            y = _uniform(words[1, k]) + float(j * m + sigma[j * m + i])
             if inverse != 0.0:
                 out_x[k] = min(x * inverse, ONE_MINUS)
                 out_y[k] = min(y * inverse, ONE_MINUS)

@@ -240,3 +240,20 @@ def test_one_row_alone_is_the_tables_row():
     assert images.shape[0] == 3
     assert {k: v for k, v in row.items() if k not in timed} == \
         {k: v for k, v in expected.items() if k not in timed}
+
+
+def test_a_cancelled_run_stops_between_trials():
+    """The explorer's newer request replaces an older one: `run_plan(cancelled=)` asks
+    before every trial and stops with `Cancelled` once it says so."""
+    from analysis.table import Cancelled, plan_table, run_plan
+
+    plan = plan_table("checker-tilted", ["uniform"], [4], 5, workers=1)
+    asked = []
+
+    def cancelled():
+        asked.append(1)
+        return len(asked) > 2
+    with pytest.raises(Cancelled):
+        run_plan(plan, False, cancelled=cancelled)
+    assert len(asked) == 3                    # two trials ran, the third was refused
+    assert len(run_plan(plan, False, cancelled=lambda: False)) == 5
