@@ -42,7 +42,7 @@ PAIRS = (("uniform", "shuffled", "independent"), ("jittered", "shuffled", "strat
          ("multijitter", "shuffled", "multijitter"), ("oa", "joint", "orthogonal"))
 SPEED_SPPS = (16, 256)
 # each program's fastest CPU option: samplab's compiled kernels (which 'auto' would skip
-# below 2^23 rays in a process that has not loaded them yet), Mitsuba's LLVM variant
+# below 2^21 rays in a process that has not loaded them yet), Mitsuba's LLVM variant
 ENGINE = "numba"
 ERROR_SPPS = (16, 25, 256, 289)
 # samplab's samplers in the error table: 'shuffled' pairs pixel and lens patterns at

@@ -5,7 +5,7 @@
   engine (the reference implementation) and the compiled one, with their ratio;
 - reference: the exact reference of both scenes at 256 x 256 (target < 10 s each);
 - start-up: `samplab render` of rect-lens from a fresh process on each engine at
-  2^16 .. 2^23 rays, which is where `engine='auto'` switches (`NUMBA_MIN_RAYS`), and
+  2^16 .. 2^23 rays, around where `engine='auto'` switches (`NUMBA_MIN_RAYS`, 2^21), and
   the same renders in a warm process;
 - memory: with --memory, a 1024 x 1024 render at 256 spp and the process's peak RSS
   (target < 2 GiB).

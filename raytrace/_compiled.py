@@ -26,13 +26,17 @@ from .samples import camera_samples, group_samplers, sample_groups
 
 ENGINES = ("auto", "numpy", "numba")
 # 'auto' in a process that has not loaded the kernels stays on numpy below this many
-# rays: importing numba and loading the cached kernels costs ~0.55 s, and numba traces
-# ~75 ns a ray faster, so a fresh `samplab render` breaks even near 7 M rays
-# (benchmarks/render.py measures both, Intel Xeon, 2 cores: 2^22 rays 0.59 s numpy
-# against 0.87 s numba, 2^23 1.01 against 1.03). Once loaded, the kernels are 2-5x
-# faster from 4096 rays on, and 'auto' uses them for every analytic render. The rays
-# counted are the process's, summed over its renders (`choose_engine`).
-NUMBA_MIN_RAYS = 1 << 23
+# rays, counted over the process's renders (`choose_engine`): importing numba and
+# loading the cached kernels costs ~0.6 s, and since the numpy engine computes Philox
+# in numpy it traces ~250 ns a ray (2 threads) against the kernels' ~17 ns. Switching
+# once numpy has spent what the load costs (the ski-rental rule: never more than twice
+# the better choice in hindsight) puts the switch near 2.4 M rays, 2^21. Measured
+# (benchmarks/render.py, AMD EPYC, 2 cores, fresh processes, rect-lens): 2^21 rays
+# numpy 0.69 s against numba 0.97 s, 2^22 1.44 against 1.11; a loop of 40 default
+# 256 x 256 x 16-spp renders (benchmarks/default_loop.py) took 3.26 s with the switch
+# at 2^23. Once loaded, the kernels are 2-15x faster from 4096 rays on, and 'auto'
+# uses them for every analytic render.
+NUMBA_MIN_RAYS = 1 << 21
 # columns of the kernels' five sample rows used by each group: pixel, lens, time
 _COLUMNS = {"pixel": (0, 1), "lens": (2, 3), "time": (4,)}
 

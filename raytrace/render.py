@@ -105,7 +105,7 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         with compiled kernels that repeat its arithmetic (same image to 1e-12, tested;
         2-5x the rays per second, `benchmarks/render.py`); 'auto' picks numba for
         analytic worlds once this process has loaded the kernels, or once its renders
-        add up to 2**23 rays (where their ~0.55 s load pays for itself). Both see the
+        add up to 2**21 rays (where their ~0.6 s load pays for itself). Both see the
         same camera samples: uniform, jittered, nrooks, multijitter, cmj and sobol-owen are
         drawn from the render's Philox streams inside the kernel as in numpy; the
         kernels rebuild the samples of every other sampler registered with a
