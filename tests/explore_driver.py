@@ -97,6 +97,17 @@ def settled(page, after, timeout=30.0):
     raise TimeoutError(f"no request after #{after} finished within {timeout} s")
 
 
+def started(page, after, timeout=30.0):
+    """The number of the first request later than ``after`` once the page shows it."""
+    start = time.perf_counter()
+    while time.perf_counter() - start < timeout:
+        number = request_number(page)
+        if number > after:
+            return number
+        time.sleep(0.002)
+    raise TimeoutError(f"no request after #{after} started within {timeout} s")
+
+
 def row_cells(page, sampler, spp):
     """The cells of the table's row of ``sampler`` at ``spp`` (None if absent)."""
     rows = page.locator("table.samplab-table tbody tr")

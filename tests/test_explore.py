@@ -8,7 +8,8 @@ import sys
 import numpy as np
 import pytest
 
-from explore_driver import ROOT, browser_page, change, row_cells, served, settled
+from explore_driver import (ROOT, browser_page, change, row_cells, served, set_input, settled,
+                            started)
 
 
 def _table_json(scene, width, sampler, spp, trials, seed, strategy="shuffled"):
@@ -110,6 +111,16 @@ def test_the_page_in_chromium(tmp_path):
             assert cells[3] == f"{_table_json('checker-tilted', 64, 'multijitter', 64, 8, 0)['rmse']:.5f}"
             changed = page.locator(".samplab-changed").inner_text()
             assert "wins" in changed and "64 spp" in changed
+            # a newer request replaces an older one still running (64 trials take seconds):
+            # the page ends on the newer one's rows
+            change(page, "trials", 64)
+            first = started(page, set_input(page, "spp", 4))
+            set_input(page, "spp", 9)
+            settled(page, first)
+            assert row_cells(page, "multijitter", 9) is not None
+            assert row_cells(page, "multijitter", 4) is None
+            assert change(page, "trials", 8)[1] is None
+            assert change(page, "spp", 64)[1] is None
 
             bad = tmp_path / "bad.toml"
             bad.write_text("[camera\nresolution = ")
