@@ -140,3 +140,12 @@ def test_the_page_in_chromium(tmp_path):
             assert process.poll() is None
     assert "Traceback" not in process.stderr_text and "Error" not in process.stderr_text, \
         process.stderr_text
+
+
+def test_without_panel_the_command_says_what_to_install(monkeypatch, capsys):
+    from analysis.cli import main
+
+    monkeypatch.setitem(sys.modules, "panel", None)          # import panel raises ImportError
+    assert main(["explore", "--no-browser"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "samplab: error: samplab explore needs Panel: pip install 'samplab[explore]' (or make explore)"

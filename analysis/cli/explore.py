@@ -27,6 +27,11 @@ def run_explore(args):
 
     from ._options import chosen_samplers, chosen_scene, strategies
 
+    try:
+        import panel  # noqa: F401
+    except ImportError:
+        raise ValueError("samplab explore needs Panel: pip install 'samplab[explore]' "
+                         "(or make explore)") from None
     if not 0 <= args.port <= 65535:
         raise ValueError(f"--port {args.port}: a port is 0 (a free one) .. 65535")
     names = chosen_samplers(args)
