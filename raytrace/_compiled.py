@@ -1,8 +1,8 @@
 """The renderer's compiled path: which engine, and what the kernels are fed.
 
 A sampler whose form the render's counter-based streams can make (`stream_plan`:
-uniform, jittered, nrooks, multijitter, cmj, sobol-owen) is drawn inside the kernel from
-the render's key (`raytrace.streams`). Any other sampler registered with a
+uniform, jittered, nrooks, multijitter, cmj, nqueens, pmj02, sobol-owen) is drawn inside
+the kernel from the render's key (`raytrace.streams`). Any other sampler registered with a
 `samplers.CompiledForm` is asked, tile by tile, for its draws (the very
 numbers its numpy function would take from the generator, in the same order, group
 by group as `samplers.stratified_groups` pads them) and the kernels rebuild its
@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from samplers import padding_draws, resolve
+from samplers import nqueens_base, padding_draws, pmj02_xors, resolve
 
 from .samples import camera_samples, group_samplers, sample_groups
 
@@ -123,6 +123,10 @@ def _owen_columns(groups, parts, spp, count):
     return digits, seeds
 
 
+# the pattern streams' kinds (raytrace.streams.MULTIJITTER, CMJ, NQUEENS)
+KINDS = {"multijitter": 0, "nrooks": 0, "cmj": 1, "nqueens": 2, "pmj02": 3}
+
+
 @dataclass(frozen=True)
 class StreamPlan:
     """How a render draws a stream-capable sampler (`raytrace.streams`): the kernel's
@@ -136,7 +140,8 @@ class StreamPlan:
     patterns: tuple = (False, False)        # (pixel, lens) multi-jittered
     factors: tuple | None = None            # their m x q grid (None: balanced_factors)
     digits: np.ndarray | None = None        # (spp, 5) Sobol digits: every group Owen-scrambled
-    hashed: bool = False                    # the patterns Kensler's (cmj), not Chiu et al.'s
+    kind: int = 0                           # streams.MULTIJITTER, CMJ or NQUEENS patterns
+    base: np.ndarray | None = None          # NQUEENS' base (1, n); PMJ02's XOR offsets (2, 32)
 
 
 def _streamed(form):
@@ -188,14 +193,17 @@ def stream_plan(sampler, strategy, groups, spp):
     if True in layouts:
         return None                   # digits mixed with other groups: a generator draws
     factors = (spp, 1) if any(form.stream == "nrooks" for form in forms) else None
-    hashed = any(form.stream == "cmj" for form in forms)
+    kind = next((KINDS[form.stream] for form in forms if form.stream in KINDS), 0)
+    # the pattern's fixed integers: N-queens' base permutation, pmj02's XOR offsets
+    base = (nqueens_base(spp)[0].astype(np.int64)[None, :] if kind == 2 else
+            pmj02_xors() if kind == 3 else None)
     if strategy == "joint":
         form = forms[0]
         if form.stream is not None:
             if sum(groups) != 2:
                 return None           # a pattern stream is 2D; numpy draws the rest
             return StreamPlan(strata_tables({}, spp), columns, (False, False), False, False,
-                              (True, False), factors, hashed=hashed)
+                              (True, False), factors, kind=kind, base=base)
         grid = form.grid(spp, sum(groups)) if form.grid is not None else None
         cells, counts = np.zeros((5, spp)), np.ones(5)
         if grid is not None:
@@ -216,7 +224,7 @@ def stream_plan(sampler, strategy, groups, spp):
                has_time and shuffled and forms[-1].permuted)
     patterns = (_patterned(forms[0], groups[0]), has_lens and _patterned(forms[1], groups[1]))
     return StreamPlan(strata_tables(grids, spp), columns, permute, has_lens, has_time, patterns,
-                      factors, hashed=hashed)
+                      factors, kind=kind, base=base)
 
 
 def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None, plan=None,
@@ -238,7 +246,8 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
         def trace(pixels, gen=None):
             return _kernels.pixel_means_streams(key, plan.tables, plan.permute, plan.patterns,
                                                 plan.factors, plan.lens, plan.time, pixels,
-                                                *scene_args, spp, plan.digits, plan.hashed)
+                                                *scene_args, spp, plan.digits, plan.kind,
+                                                plan.base)
         return trace
     forms = compiled_forms(sampler, strategy, groups)
     if forms is not None and forms[0].layout == "screen":

@@ -87,6 +87,19 @@ def _shuffle(order, draws, start, size):
 
 
 @_jit(inline=True)
+def _shuffle_words(order, draws, start, size):
+    """order[start:start + size] set to 0 .. size-1, then Fisher-Yates by the words
+    draws[start + s] bounded to s + 1 at step s (`raytrace.streams.fisher_yates`)."""
+    for s in range(size):
+        order[start + s] = s
+    for s in range(size - 1, 0, -1):
+        r = np.int64((draws[start + s] * np.uint64(s + 1)) >> np.uint64(32))
+        held = order[start + r]
+        order[start + r] = order[start + s]
+        order[start + s] = held
+
+
+@_jit(inline=True)
 def _uniform(word):
     """A 32-bit word (held in a uint64) as word * 2^-32, converted through int64: the
     same double, and one instruction where uint64 -> float64 takes several on AVX2."""
@@ -115,23 +128,9 @@ def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, out_x, 
     _pixel_words(p, purpose, spp, key0, key1, words)
     # the shuffles read their bounded draws straight from the words (no pass of their own)
     for i in range(m):
-        start = i * q
-        for s in range(q):
-            pi[start + s] = s
-        for s in range(q - 1, 0, -1):
-            r = np.int64((words[2, start + s] * np.uint64(s + 1)) >> np.uint64(32))
-            held = pi[start + r]
-            pi[start + r] = pi[start + s]
-            pi[start + s] = held
+        _shuffle_words(pi, words[2], i * q, q)
     for j in range(q):
-        start = j * m
-        for s in range(m):
-            sigma[start + s] = s
-        for s in range(m - 1, 0, -1):
-            r = np.int64((words[3, start + s] * np.uint64(s + 1)) >> np.uint64(32))
-            held = sigma[start + r]
-            sigma[start + r] = sigma[start + s]
-            sigma[start + s] = held
+        _shuffle_words(sigma, words[3], j * m, m)
     n = float(spp)
     # x / n is x * (1 / n) exactly when n is a power of two (numpy divides)
     inverse = 1.0 / n if spp & (spp - 1) == 0 else 0.0
@@ -156,6 +155,57 @@ def _cmj_pattern(p, purpose, spp, m, q, key0, key1, out_x, out_y):
     pattern = _U1 + ((w0 * np.uint64(0xFFFFFFFF)) >> np.uint64(32))
     for j in range(spp):
         out_x[j], out_y[j] = _cmj_point(j, spp, m, q, pattern)
+
+
+@_jit
+def _pmj02_pattern(p, purpose, spp, xors, key0, key1, words, points, out_x, out_y):
+    """One pixel's pmj02 pattern (`raytrace.streams.pmj02_stream`, number for number):
+    53-bit draws from the words of ``purpose``, then `samplers.pmj02_from_draws`'s
+    construction (each new point in the empty sibling stratum of its XOR partner)."""
+    _pixel_words(p, purpose, spp, key0, key1, words)
+    for j in range(spp):
+        points[j, 0] = (words[0, j] << np.uint64(21)) | (words[1, j] >> np.uint64(11))
+        points[j, 1] = (words[2, j] << np.uint64(21)) | (words[3, j] >> np.uint64(11))
+    full = np.uint64(2**53 - 1)
+    size, level = 1, 0
+    while size < spp:
+        new = min(size, spp - size)
+        free = np.uint64(53 - level - 1)
+        mask = full >> np.uint64(level + 1)
+        for d in range(2):
+            for i in range(new):
+                partner = points[i ^ xors[d, level], d]
+                sibling = ((partner >> free) ^ _U1) << free
+                points[size + i, d] = sibling | (points[size + i, d] & mask)
+        size, level = 2 * size, level + 1
+    for j in range(spp):
+        out_x[j] = min(float(points[j, 0]) * (1.0 / 2.0**53), ONE_MINUS)
+        out_y[j] = min(float(points[j, 1]) * (1.0 / 2.0**53), ONE_MINUS)
+
+
+@_jit
+def _nqueens_pattern(p, purpose, spp, base, key0, key1, words, out_x, out_y):
+    """One pixel's N-queens pattern (`raytrace.streams.nqueens_stream`, number for
+    number): the base permutation shifted and flipped by the words of sample 0 of
+    ``purpose + 3``, jittered by the words of ``purpose``."""
+    n = spp
+    w0, w1, w2, _ = _philox(_U0, p, np.uint64(purpose + 3), _U0, key0, key1)
+    shift_row = np.int64((w0 * np.uint64(n)) >> np.uint64(32))
+    shift_col = np.int64((w1 * np.uint64(n)) >> np.uint64(32))
+    top = w2 >> np.uint64(29)
+    flip_rows, flip_cols, transpose = top & _U1, (top >> _U1) & _U1, (top >> np.uint64(2)) & _U1
+    _pixel_words(p, purpose, spp, key0, key1, words)
+    for j in range(n):
+        row = (j + shift_row) % n
+        col = (base[j] + shift_col) % n
+        if flip_rows:
+            row = n - 1 - row
+        if flip_cols:
+            col = n - 1 - col
+        if transpose:
+            row, col = col, row
+        out_x[j] = min((_uniform(words[0, j]) + float(row)) / n, ONE_MINUS)
+        out_y[j] = min((_uniform(words[1, j]) + float(col)) / n, ONE_MINUS)
 
 
 @_jit(inline=True)
@@ -210,8 +260,8 @@ def fill_owen_streams(first, block, spp, scratch, pixels, key0, key1, digits, le
 @_jit
 def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
                  scales, lens, has_time, permute_lens, permute_time, lens_order, time_order,
-                 time_u, patterned_pixel, patterned_lens, m, q, hashed, patterns, ints, words,
-                 t_open, t_close):
+                 time_u, patterned_pixel, patterned_lens, m, q, kind, base, patterns, ints, words,
+                 points_u64, t_open, t_close):
     """Uniform, jittered or multi-jittered groups from the render's Philox streams
     (`raytrace.streams.stream_samples`, number for number): per pixel the purpose-1
     words (time uniforms, Fisher-Yates draws of both padding permutations) and the
@@ -223,16 +273,20 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
         if has_time or permute_lens or permute_time:
             _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u,
                      words)
-        if patterned_pixel:
-            if hashed:
-                _cmj_pattern(p, 2, spp, m, q, key0, key1, patterns[0], patterns[1])
+        for purpose, wanted, row in ((2, patterned_pixel, 0), (3, lens and patterned_lens, 2)):
+            if not wanted:
+                continue
+            if kind == 1:
+                _cmj_pattern(p, purpose, spp, m, q, key0, key1, patterns[row], patterns[row + 1])
+            elif kind == 2:
+                _nqueens_pattern(p, purpose, spp, base[0], key0, key1, words, patterns[row],
+                                 patterns[row + 1])
+            elif kind == 3:
+                _pmj02_pattern(p, purpose, spp, base, key0, key1, words, points_u64,
+                               patterns[row], patterns[row + 1])
             else:
-                _multijitter_pattern(p, 2, spp, m, q, key0, key1, ints, words, patterns[0], patterns[1])
-        if lens and patterned_lens:
-            if hashed:
-                _cmj_pattern(p, 3, spp, m, q, key0, key1, patterns[2], patterns[3])
-            else:
-                _multijitter_pattern(p, 3, spp, m, q, key0, key1, ints, words, patterns[2], patterns[3])
+                _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, patterns[row],
+                                     patterns[row + 1])
         if stratified_words:
             _pixel_words(p, 0, spp, key0, key1, words)
         for j in range(spp):

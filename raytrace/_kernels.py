@@ -261,7 +261,7 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
                  uniforms_time, lens_order, time_order, jittered, cells, counts, scales, digits,
                  seeds, lens, has_time, pixels, columns, cam, kind, world, rects, background,
                  t_open, t_close, key0, key1, permute_lens, permute_time, patterned_pixel,
-                 patterned_lens, mj_columns, mj_rows, hashed, out):
+                 patterned_lens, mj_columns, mj_rows, pattern_kind, pattern_base, out):
     """Mean value of each of ``count`` pixels' ``spp`` samples into ``out``, traced in
     blocks of about BLOCK_SAMPLES samples. ``source`` says where samples come from:
     drawn by numpy (``samples``), rebuilt from the uniforms of uniform or jittered
@@ -279,6 +279,8 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
     ints = np.zeros((4, spp), dtype=np.int64) if patterned_pixel or patterned_lens else np.zeros((4, 1), dtype=np.int64)
     # one pixel's Philox words, computed in a loop of their own (which LLVM vectorises)
     words = np.zeros((4, spp), dtype=np.uint64)
+    # one pixel's pmj02 points, as 53-bit integers
+    points_u64 = np.zeros((spp, 2), dtype=np.uint64)
     for first in range(0, count, per_block):
         block = min(per_block, count - first)
         if source == SOURCE_SAMPLES:
@@ -299,7 +301,8 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
             _fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells, counts,
                           scales, lens, has_time, permute_lens, permute_time, stream_lens,
                           stream_time, stream_u, patterned_pixel, patterned_lens, mj_columns,
-                          mj_rows, hashed, patterns, ints, words, t_open, t_close)
+                          mj_rows, pattern_kind, pattern_base, patterns, ints, words, points_u64,
+                          t_open, t_close)
         for q in range(block):
             col = float(pixels[first + q] % columns)
             row = float(pixels[first + q] // columns)
@@ -314,7 +317,7 @@ def _run(source, count, spp, pixels, columns, cam, kind, world, rects, backgroun
          t_close, lens, has_time, samples=None, time_index=-1, uniforms=(None, None, None),
          orders=(None, None), jittered=False, cells=None, counts=None, scales=None,
          digits=None, seeds=None, key=0, permute=(False, False), patterns=(False, False),
-         factors=None, hashed=False):
+         factors=None, pattern_kind=0, pattern_base=None):
     """Call `_pixel_means` with placeholders for the inputs ``source`` does not use."""
     if not available():
         raise ImportError("engine='numba' needs numba (pip install numba)")
@@ -336,7 +339,8 @@ def _run(source, count, spp, pixels, columns, cam, kind, world, rects, backgroun
                  no2u if seeds is None else seeds, bool(lens), bool(has_time), pixels, columns,
                  cam, kind, world, rects, float(background), float(t_open), float(t_close),
                  np.uint64(key & 0xFFFFFFFF), np.uint64(key >> 32), bool(permute[0]),
-                 bool(permute[1]), bool(patterns[0]), bool(patterns[1]), *factors, bool(hashed), out)
+                 bool(permute[1]), bool(patterns[0]), bool(patterns[1]), *factors, int(pattern_kind),
+                 np.zeros((1, 1), dtype=np.int64) if pattern_base is None else pattern_base, out)
     return out
 
 
@@ -374,12 +378,13 @@ def pixel_means_owen(draws, pixels, columns, cam, kind, world, rects, background
 
 def pixel_means_streams(key, tables, permute, patterns, factors, lens, has_time, pixels, columns,
                         cam, kind, world, rects, background, t_open, t_close, spp, digits=None,
-                        hashed=False):
+                        pattern_kind=0, pattern_base=None):
     """Pixel means of uniform, jittered or multi-jittered groups drawn from the render's
     Philox streams (`raytrace.streams`) inside the kernel; ``permute`` (lens, time) says
     which groups padding reorders, ``patterns`` (pixel, lens) which are multi-jittered
-    on the grid ``factors`` (None: `samplers.balanced_factors`; ``hashed``: Kensler's
-    correlated multi-jittered patterns); ``digits`` (spp, 5)
+    on the grid ``factors`` (None: `samplers.balanced_factors`), or, by ``pattern_kind``
+    (`raytrace.streams`), Kensler's correlated multi-jittered or N-queens patterns
+    (``pattern_base``: the N-queens base permutation); ``digits`` (spp, 5)
     make every group Owen-scrambled Sobol with seeds from the streams."""
     jittered, cells, counts, scales = tables
     if digits is not None:
@@ -389,4 +394,5 @@ def pixel_means_streams(key, tables, permute, patterns, factors, lens, has_time,
     return _run(SOURCE_STREAMS, len(pixels), spp, pixels, columns, cam, kind, world, rects,
                 background, t_open, t_close, lens=lens, has_time=has_time, jittered=jittered,
                 cells=cells, counts=counts, scales=scales, key=key, permute=permute,
-                patterns=patterns, factors=factors, hashed=hashed)
+                patterns=patterns, factors=factors, pattern_kind=pattern_kind,
+                pattern_base=pattern_base)

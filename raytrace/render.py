@@ -106,8 +106,9 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         2-5x the rays per second, `benchmarks/render.py`); 'auto' picks numba for
         analytic worlds once this process has loaded the kernels, or once its renders
         add up to 2**21 rays (where their ~0.6 s load pays for itself). Both see the
-        same camera samples: uniform, jittered, nrooks, multijitter, cmj and sobol-owen are
-        drawn from the render's Philox streams inside the kernel as in numpy; the
+        same camera samples: uniform, jittered, nrooks, multijitter, cmj, nqueens, pmj02
+        and sobol-owen are drawn from the render's Philox streams inside the kernel as
+        in numpy; the
         kernels rebuild the samples of every other sampler registered with a
         `samplers.CompiledForm` from its own draws, and trace any other sampler's
         numpy samples.
@@ -173,7 +174,7 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
                 image[pixels] = kernel(pixels)
                 return
             samples = stream_samples(key, pixels, spp, plan.tables, plan.columns, plan.permute,
-                                     plan.patterns, plan.factors, plan.digits, plan.hashed)
+                                     plan.patterns, plan.factors, plan.digits, plan.kind)
             values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, None,
                                   samples=samples)
             image[pixels] = values.mean(axis=1)

@@ -7,7 +7,7 @@ nothing but the key and the pixel: not on the chunk it falls in, the thread that
 traces it, the engine, or which window of the image is rendered (`render(region=)`).
 
 Samplers whose `samplers.CompiledForm` has the 'strata' layout (uniform, jittered) or
-the 'digits' layout (sobol-owen) or a 'multijitter', 'nrooks' or 'cmj' stream are drawn this
+the 'digits' layout (sobol-owen) or a 'multijitter', 'nrooks', 'cmj', 'nqueens' or 'pmj02' stream are drawn this
 way in full, inside the compiled kernel as here in numpy:
 
 - purpose 0, words 0-3: the uniforms of the pixel x, pixel y, lens u and lens v
@@ -16,7 +16,9 @@ way in full, inside the compiled kernel as here in numpy:
   Fisher-Yates draws at step i of the lens and of the time padding permutation;
 - purposes 2 and 3: a multi-jittered (or N-rooks) pixel and lens pattern
   (`multijitter_stream`), or a correlated multi-jittered one's pattern index
-  (`cmj_stream`, word 0 of sample 0);
+  (`cmj_stream`, word 0 of sample 0), or an N-queens pattern's jitter
+  (`nqueens_stream`), whose shift and flips are purposes 5 and 6, or a pmj02 pattern's
+  53-bit draws (`pmj02_stream`);
 - purpose 4: the Owen scramble seeds of a 'digits' sampler (sobol-owen), one a column
   (`scramble_seeds`); its Sobol digits are fixed, shared by every pixel.
 
@@ -39,11 +41,16 @@ from __future__ import annotations
 import numpy as np
 
 from samplers import (ONE_MINUS, balanced_factors, bounded, cmj_patterns, key_words,
-                      nested_uniform_scramble, philox4x32, word_uniforms)
+                      nested_uniform_scramble, nqueens_patterns, philox4x32, pmj02_from_draws,
+                      word_uniforms)
 
 PURPOSE_COORDINATES, PURPOSE_EXTRA, PURPOSE_PIXEL_PATTERN, PURPOSE_LENS_PATTERN = 0, 1, 2, 3
 #: Owen scramble seeds: words 0-3 of sample 0 for columns 0-3, word 0 of sample 1 for column 4
 PURPOSE_SEEDS = 4
+#: an N-queens pattern's transform (shift, flips): the pixel pattern's purpose + 3 (5, 6)
+PURPOSE_TRANSFORM = 3
+#: the kinds of pattern a stream plan names (`stream_samples(kind=)`)
+MULTIJITTER, CMJ, NQUEENS, PMJ02 = 0, 1, 2, 3
 #: the largest tile of the numpy-drawn samplers, in pixels (consecutive flat indices)
 TILE_MAX = 4096
 # rays a tile holds at most (beyond one pixel's spp): a render's chunk, so a numpy
@@ -133,6 +140,34 @@ def cmj_stream(key, pixels, spp, purpose, factors=None):
     return cmj_patterns(1 + bounded(word, 2 ** 32 - 1), spp)
 
 
+def nqueens_stream(key, pixels, spp, purpose, base=None):
+    """(P, spp, 2) N-queens patterns (`samplers.nqueens_patterns`): jitter of point j
+    from words 0 and 1 of sample j of ``purpose`` (2: pixel group, 3: lens group); the
+    toroidal shift (bounded words 0 and 1) and the three flips (the top 3 bits of word 2)
+    from sample 0 of purpose ``purpose + PURPOSE_TRANSFORM``. ``base`` is unused (the
+    sampler's own base permutation is taken)."""
+    k0, k1 = key_words(key)
+    words = _words(key, pixels, spp, purpose)
+    where = np.asarray(pixels, dtype=np.uint64)
+    w0, w1, w2, _ = philox4x32(0, where, purpose + PURPOSE_TRANSFORM, 0, k0, k1)
+    shifts = np.stack([bounded(w0, spp), bounded(w1, spp)], axis=1).astype(np.int64)
+    top = np.asarray(w2, dtype=np.uint64) >> np.uint64(29)
+    flips = np.stack([(top >> np.uint64(b)) & np.uint64(1) for b in range(3)], axis=1).astype(bool)
+    jitter = np.stack([word_uniforms(words[0]), word_uniforms(words[1])], axis=-1)
+    return nqueens_patterns(shifts, flips, jitter)
+
+
+def pmj02_stream(key, pixels, spp, purpose, factors=None):
+    """(P, spp, 2) pmj02 patterns (`samplers.pmj02_from_draws`) from 53-bit draws: point
+    j's dimension 0 is ``w0 << 21 | w1 >> 11`` and dimension 1 ``w2 << 21 | w3 >> 11`` of
+    the words of sample j of ``purpose`` (2: pixel group, 3: lens group)."""
+    words = _words(key, pixels, spp, purpose).astype(np.uint64)
+    draws = np.empty((len(pixels), spp, 2), dtype=np.uint64)
+    draws[..., 0] = (words[0] << np.uint64(21)) | (words[1] >> np.uint64(11))
+    draws[..., 1] = (words[2] << np.uint64(21)) | (words[3] >> np.uint64(11))
+    return pmj02_from_draws(draws)
+
+
 def scramble_seeds(key, pixels):
     """(P, 5) uint32 Owen scramble seeds of ``pixels``, one per kernel column."""
     k0, k1 = key_words(key)
@@ -159,7 +194,7 @@ def owen_stream(key, pixels, spp, digits, columns_used, orders):
 
 
 def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(False, False),
-                   factors=None, digits=None, hashed=False):
+                   factors=None, digits=None, kind=MULTIJITTER):
     """(P, spp, d) camera samples of ``pixels`` from the render's streams, the kernel's
     five columns (pixel x, y, lens u, v, time) restricted to ``columns_used``.
 
@@ -168,8 +203,9 @@ def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(Fa
     are reordered by their padding permutations (strategy 'shuffled'); ``patterns``
     whether the pixel and the lens group are multi-jittered (`multijitter_stream`, on
     the grid ``factors``) rather than stratified by the tables; ``digits`` (spp, 5), when
-    given, make every group Owen-scrambled Sobol (`owen_stream`); ``hashed`` makes the
-    patterns Kensler's correlated multi-jittered ones (`cmj_stream`)."""
+    given, make every group Owen-scrambled Sobol (`owen_stream`); ``kind`` says which
+    patterns: MULTIJITTER (`multijitter_stream`), CMJ (Kensler's, `cmj_stream`),
+    NQUEENS (`nqueens_stream`) or PMJ02 (`pmj02_stream`)."""
     stratified, cells, counts, _ = tables
     # purpose 1 once, for the time uniforms and both padding permutations
     extra = _words(key, pixels, spp, PURPOSE_EXTRA) if 4 in columns_used or any(permute) else None
@@ -180,7 +216,7 @@ def stream_samples(key, pixels, spp, tables, columns_used, permute, patterns=(Fa
         return owen_stream(key, pixels, spp, digits, columns_used, (lens_order, time_order))
     rows = np.arange(len(pixels))[:, None]
     drawn = {}
-    pattern_stream = cmj_stream if hashed else multijitter_stream
+    pattern_stream = (multijitter_stream, cmj_stream, nqueens_stream, pmj02_stream)[kind]
     if patterns[0]:
         drawn[0] = pattern_stream(key, pixels, spp, PURPOSE_PIXEL_PATTERN, factors)
     if patterns[1] and 2 in columns_used:

@@ -208,4 +208,25 @@ def _nqueens_build(draws, n, dim):
     return finish(points, len(points))
 
 
-NQUEENS_FORM = CompiledForm(_nqueens_draws, _nqueens_build)
+def nqueens_patterns(shifts, flips, jitter):
+    """`nqueens`' patterns (count, n, 2) from given transforms: ``shifts`` (count, 2)
+    toroidal offsets in [0, n), ``flips`` (count, 3) booleans (flip rows, flip columns,
+    transpose) and ``jitter`` (count, n, 2) in [0, 1); what `nqueens` builds from the
+    numbers it draws, for renderers that take them from their own streams
+    (`raytrace.streams.nqueens_stream`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> nqueens_patterns([[0, 0]], [[0, 0, 0]], np.zeros((1, 5, 2))).shape
+    (1, 5, 2)
+    """
+    jitter = np.asarray(jitter, dtype=np.float64)
+    count, n = jitter.shape[:2]
+    shifts = np.asarray(shifts, dtype=np.int64).reshape(count, 2, 1)
+    flips = np.asarray(flips, dtype=bool).reshape(count, 3, 1)
+    nqueens_base(n)
+    return _nqueens_build((shifts, flips, jitter), n, 2)
+
+
+NQUEENS_FORM = CompiledForm(_nqueens_draws, _nqueens_build, stream="nqueens")

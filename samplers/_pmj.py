@@ -79,7 +79,8 @@ def _pmj02_build(draws, n, dim):
     return pmj02_points(draws, _sibling_xors())
 
 
-PMJ02_FORM = CompiledForm(lambda gen, count, n, dim: pmj02_draws(gen, count, n), _pmj02_build)
+PMJ02_FORM = CompiledForm(lambda gen, count, n, dim: pmj02_draws(gen, count, n), _pmj02_build,
+                          stream="pmj02")
 
 
 def pmj02(n, dim=2, *, rng=None, batch=None):
@@ -138,11 +139,28 @@ def pmj02(n, dim=2, *, rng=None, batch=None):
     check_dim_allowed(dim, (2,), "pmj02")
     if n > 2**_MAX_LEVELS:
         raise ValueError(f"n must be <= 2**{_MAX_LEVELS} for sampler 'pmj02', got {n}")
-    gen = as_generator(rng)
-    count = batch or 1
+    points = pmj02_from_draws(pmj02_draws(as_generator(rng), batch or 1, n))
+    return points if batch else points[0]
+
+
+def pmj02_from_draws(draws):
+    """`pmj02`'s patterns (count, n, 2) from its 53-bit draws (count, n, 2), uint64 (the
+    numbers `pmj02` takes from its generator, `pmj02_draws`; a renderer may take them
+    from its own streams, `raytrace.streams.pmj02_stream`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> draws = np.random.default_rng(0).integers(0, 2**53, (1, 8, 2), dtype=np.uint64)
+    >>> sorted((pmj02_from_draws(draws)[0, :, 0] * 8).astype(int).tolist()) == list(range(8))
+    True
+    """
+    points = np.array(draws, dtype=np.uint64)            # jitter bits, replaced in place
+    if points.ndim != 3 or points.shape[2] != 2:
+        raise ValueError(f"draws must be (count, n, 2), got shape {points.shape}")
+    n = points.shape[1]
     xors = _sibling_xors()
     full = np.uint64(2**_BITS - 1)
-    points = pmj02_draws(gen, count, n)                  # jitter bits, replaced in place
     size, level = 1, 0
     while size < n:
         new = min(size, n - size)
@@ -154,4 +172,9 @@ def pmj02(n, dim=2, *, rng=None, batch=None):
             jitter = points[:, size:size + new, d] & (full >> np.uint64(level + 1))
             points[:, size:size + new, d] = sibling | jitter
         size, level = 2 * size, level + 1
-    return finish(points * (1.0 / 2.0**_BITS), batch)
+    return finish(points * (1.0 / 2.0**_BITS), len(points))
+
+
+def sibling_xors():
+    """`pmj02`'s XOR offsets (2, 32) int64, for compiled consumers (`_sibling_xors`)."""
+    return np.ascontiguousarray(_sibling_xors(), dtype=np.int64)

@@ -105,10 +105,11 @@ def _stream_patterns(spp, key, sampler, pixels=64):
 
     plan = stream_plan(samplers.resolve(sampler), "shuffled", (2, 2), spp)
     return stream_samples(key, np.arange(pixels), spp, plan.tables, plan.columns, plan.permute,
-                          plan.patterns, plan.factors, plan.digits, plan.hashed)
+                          plan.patterns, plan.factors, plan.digits, plan.kind)
 
 
-@pytest.mark.parametrize("sampler", ["jittered", "multijitter", "nrooks", "cmj", "sobol-owen"])
+@pytest.mark.parametrize("sampler", ["jittered", "multijitter", "nrooks", "cmj", "nqueens", "pmj02",
+                                     "sobol-owen"])
 @pytest.mark.parametrize("spp", [12, 16, 64])
 def test_the_audit_finds_the_stream_patterns_keep_their_claims_independent_and_uniform(sampler, spp):
     """The audit's own checks on what the streams make: each group of each pixel keeps
@@ -145,15 +146,16 @@ def test_a_multijittered_stream_pattern_is_jittered_and_latin_at_every_count():
 
 def test_the_numpy_and_compiled_engines_draw_the_same_stream_samples():
     scene = raytrace.scene.variant("motion", resolution=[16, 8])
-    for sampler in ("uniform", "jittered", "multijitter", "nrooks", "cmj", "sobol-owen"):
+    for sampler in ("uniform", "jittered", "multijitter", "nrooks", "cmj", "nqueens", "pmj02",
+                    "sobol-owen"):
         for strategy in raytrace.STRATEGIES:
-            if sampler in ("multijitter", "cmj") and strategy == "joint":
+            if sampler in ("multijitter", "cmj", "nqueens", "pmj02") and strategy == "joint":
                 continue                  # 2D only: the scene draws 3 dimensions
             a = raytrace.render(scene, sampler, 9, strategy=strategy, rng=5, engine="numpy")
             b = raytrace.render(scene, sampler, 9, strategy=strategy, rng=5, engine="numba")
             assert np.array_equal(a, b), (sampler, strategy)
     pinhole = raytrace.scene.variant("checker-tilted", resolution=[16, 8])
-    for sampler in ("multijitter", "nrooks", "cmj"):
+    for sampler in ("multijitter", "nrooks", "cmj", "nqueens", "pmj02"):
         a = raytrace.render(pinhole, sampler, 12, strategy="joint", rng=5, engine="numpy")
         assert np.array_equal(a, raytrace.render(pinhole, sampler, 12, strategy="joint", rng=5,
                                                  engine="numba"))
@@ -166,8 +168,8 @@ def test_tiles_depend_on_spp_alone_and_hold_bounded_rays():
         assert tile * spp <= max(1 << 16, spp)
 
 
-SAMPLERS = ["uniform", "jittered", "multijitter", "nrooks", "cmj", "sobol-owen", "pmj02", "zsobol",
-            "zsobol-joint", "dithered"]
+SAMPLERS = ["uniform", "jittered", "multijitter", "nrooks", "cmj", "nqueens", "sobol-owen", "pmj02",
+            "zsobol", "zsobol-joint", "dithered"]
 
 
 @settings(max_examples=25, deadline=None)
@@ -265,3 +267,54 @@ def test_a_cmj_stream_pattern_is_kenslers_for_its_pattern_index():
     for n in (1, 3, 4, 17, 64, 100, 1024):
         m, q = samplers.balanced_factors(n, 2)
         assert np.array_equal(points(indices, n, m, q), samplers.cmj_patterns(indices, n))
+
+
+def test_an_nqueens_stream_pattern_is_the_samplers_construction_from_its_words():
+    """nqueens from the streams: the sampler's own construction (`samplers.nqueens_patterns`)
+    from the shift and flips of purpose + 3 and the jitter of purpose; every pattern
+    Latin with at most the base's diagonal conflicts, each of the 8 symmetries and every
+    shift drawn."""
+    from raytrace.streams import nqueens_stream
+    from samplers._nqueens import plain_conflicts
+
+    k0, k1 = samplers.key_words(11)
+    for spp in (1, 4, 5, 7, 12, 16):
+        patterns = nqueens_stream(11, np.arange(400), spp, 2)
+        base, conflicts = samplers.nqueens_base(spp)
+        w0, w1, w2, _ = samplers.philox4x32(0, np.arange(400, dtype=np.uint64), 5, 0, k0, k1)
+        shifts = np.stack([samplers.bounded(w0, spp), samplers.bounded(w1, spp)], axis=1)
+        flips = np.stack([(w2.astype(np.uint64) >> np.uint64(29 + b)) & np.uint64(1)
+                          for b in range(3)], axis=1)
+        words = samplers.philox4x32(np.arange(spp, dtype=np.uint64)[None, :],
+                                    np.arange(400, dtype=np.uint64)[:, None], 2, 0, k0, k1)
+        jitter = np.stack([samplers.word_uniforms(words[0]), samplers.word_uniforms(words[1])], -1)
+        assert np.array_equal(patterns, samplers.nqueens_patterns(shifts, flips, jitter))
+        for pattern in patterns[:50]:
+            cells = (pattern * spp).astype(int)
+            for axis in (0, 1):
+                assert sorted(cells[:, axis]) == list(range(spp))
+            assert plain_conflicts(cells[:, 0], cells[:, 1]) <= conflicts
+        if spp >= 4:
+            assert len({tuple(f) for f in flips.tolist()}) == 8
+            assert len(set(shifts[:, 0].tolist())) == spp
+
+
+def test_a_pmj02_stream_pattern_is_the_construction_of_its_53_bit_words():
+    """pmj02 from the streams: `samplers.pmj02_from_draws` of the draws w0 << 21 | w1 >> 11
+    and w2 << 21 | w3 >> 11 of each sample; every power-of-two prefix a (0, k, 2)-net."""
+    from analysis.audit import net_t
+    from raytrace.streams import pmj02_stream
+
+    k0, k1 = samplers.key_words(5)
+    for spp in (1, 2, 3, 8, 16, 64):
+        patterns = pmj02_stream(5, np.arange(30), spp, 3)
+        w = samplers.philox4x32(np.arange(spp, dtype=np.uint64)[None, :],
+                                np.arange(30, dtype=np.uint64)[:, None], 3, 0, k0, k1)
+        w = [np.asarray(x, dtype=np.uint64) for x in w]
+        draws = np.stack([(w[0] << np.uint64(21)) | (w[1] >> np.uint64(11)),
+                          (w[2] << np.uint64(21)) | (w[3] >> np.uint64(11))], axis=-1)
+        assert np.array_equal(patterns, samplers.pmj02_from_draws(draws))
+        for pattern in patterns[:10]:
+            for m in range(spp.bit_length()):
+                digits = (pattern[:2 ** m] * 2 ** m).astype(np.int64)
+                assert net_t(digits[:, 0], digits[:, 1], m) == 0
