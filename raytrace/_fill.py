@@ -268,6 +268,8 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
     multi-jittered patterns, then per sample the purpose-0 words (pixel and lens
     uniforms of stratified groups)."""
     stratified_words = (not patterned_pixel) or (lens and not patterned_lens)
+    plain = (not jittered and not patterned_pixel and not patterned_lens and not has_time
+             and not permute_lens)
     for q_ in range(block):
         p = np.uint64(pixels[first + q_])
         if has_time or permute_lens or permute_time:
@@ -289,6 +291,17 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
                                      patterns[row + 1])
         if stratified_words:
             _pixel_words(p, 0, spp, key0, key1, words)
+        if plain:
+            # uniform points, the lens unpermuted, no time: a loop LLVM vectorises (12.2
+            # against 15.7 ns a ray for the whole uniform render, benchmarks/kernel.py)
+            start = q_ * spp
+            for j in range(spp):
+                scratch[0, start + j] = min(_uniform(words[0, j]), ONE_MINUS)
+                scratch[1, start + j] = min(_uniform(words[1, j]), ONE_MINUS)
+                scratch[2, start + j] = min(_uniform(words[2, j]), ONE_MINUS)
+                scratch[3, start + j] = min(_uniform(words[3, j]), ONE_MINUS)
+                scratch[4, start + j] = t_open
+            continue
         for j in range(spp):
             k = q_ * spp + j
             w0, w1, w2, w3 = words[0, j], words[1, j], words[2, j], words[3, j]
