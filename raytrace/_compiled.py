@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from samplers import nqueens_base, padding_draws, pmj02_xors, resolve
+from samplers import nqueens_base, padding_draws, pmj02_xors
 
 from .samples import camera_samples, group_samplers, sample_groups
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._base import _EIGHT, _ONE, _U, ONE_MINUS, jit, owen_coordinate
+from ._base import _ONE, ONE_MINUS, jit, owen_coordinate
 
 _GOLDEN64, _ODD64 = np.uint64(0x9E3779B97F4A7C15), np.uint64(0xD1B54A32D192ED03)
 _S30, _S27, _S31, _S32 = np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(32)
