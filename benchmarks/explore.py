@@ -1,8 +1,8 @@
 """`samplab explore` through a real browser: seconds from a widget change to the new table.
 
 Starts the server (`--width 64`, 16 spp: a 64 x 43 scene), drives Debian's chromium with
-Playwright, and times each change from the keystroke that commits it to the moment the
-page shows the finished request (tests/explore_driver.py); changes alternate the
+Playwright (tests/explore_driver.py), and times each change from the keystroke that
+commits it to the moment the page shows the finished request; changes alternate the
 sampler and the spp. Writes the docs' screenshot (docs/explore.png, 1280 x 720).
 
     python benchmarks/explore.py [--changes 20]
@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -36,7 +37,9 @@ def main(argv=None):
             seconds = []
             for i in range(args.changes):
                 which, value = steps[i % len(steps)]
-                took, error = change(page, which, value)
+                start = time.perf_counter()
+                error = change(page, which, value)
+                took = time.perf_counter() - start
                 if error:
                     raise RuntimeError(f"{which}={value}: {error}")
                 seconds.append(took)

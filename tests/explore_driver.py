@@ -9,7 +9,6 @@ from __future__ import annotations
 import shutil
 import subprocess
 import sys
-import time
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -83,28 +82,27 @@ def set_input(page, which, value):
     return before
 
 
+POLL_MS = 5          # the page is polled through Playwright's own waits, no clock here
+
+
 def settled(page, after, timeout=30.0):
-    """Seconds until a request later than ``after`` has finished (done or error), and
-    whether it failed."""
-    start = time.perf_counter()
-    while time.perf_counter() - start < timeout:
+    """Whether the first request later than ``after`` to finish (done or error) failed;
+    TimeoutError after about ``timeout`` seconds of polling."""
+    for _ in range(int(timeout * 1000 / POLL_MS)):
         done = page.locator(".samplab-done, .samplab-error")
-        if done.count():
-            number = int(done.first.get_attribute("data-request") or 0)
-            if number > after:
-                return time.perf_counter() - start, done.first.get_attribute("class") == "samplab-error"
-        time.sleep(0.005)
+        if done.count() and int(done.first.get_attribute("data-request") or 0) > after:
+            return done.first.get_attribute("class") == "samplab-error"
+        page.wait_for_timeout(POLL_MS)
     raise TimeoutError(f"no request after #{after} finished within {timeout} s")
 
 
 def started(page, after, timeout=30.0):
     """The number of the first request later than ``after`` once the page shows it."""
-    start = time.perf_counter()
-    while time.perf_counter() - start < timeout:
+    for _ in range(int(timeout * 1000 / POLL_MS)):
         number = request_number(page)
         if number > after:
             return number
-        time.sleep(0.002)
+        page.wait_for_timeout(POLL_MS)
     raise TimeoutError(f"no request after #{after} started within {timeout} s")
 
 
@@ -119,7 +117,7 @@ def row_cells(page, sampler, spp):
 
 
 def change(page, which, value, timeout=30.0):
-    """Set an input and wait for its request: (seconds, error message or None)."""
+    """Set an input and wait for its request: its error message, or None."""
     before = set_input(page, which, value)
-    seconds, failed = settled(page, before, timeout)
-    return seconds, page.locator(".samplab-error").inner_text() if failed else None
+    failed = settled(page, before, timeout)
+    return page.locator(".samplab-error").inner_text() if failed else None

@@ -103,10 +103,10 @@ def test_the_page_in_chromium(tmp_path):
             expected = _table_json("checker-tilted", 64, "jittered", 16, 8, 0)
             assert cells[3] == f"{expected['rmse']:.5f}" and cells[4] == f"{expected['rmse_se']:.5f}"
 
-            assert change(page, "right", "multijitter")[1] is None
+            assert change(page, "right", "multijitter") is None
             cells = row_cells(page, "multijitter", 16)
             assert cells[3] == f"{_table_json('checker-tilted', 64, 'multijitter', 16, 8, 0)['rmse']:.5f}"
-            assert change(page, "spp", 64)[1] is None
+            assert change(page, "spp", 64) is None
             cells = row_cells(page, "multijitter", 64)
             assert cells[3] == f"{_table_json('checker-tilted', 64, 'multijitter', 64, 8, 0)['rmse']:.5f}"
             changed = page.locator(".samplab-changed").inner_text()
@@ -119,8 +119,8 @@ def test_the_page_in_chromium(tmp_path):
             settled(page, first)
             assert row_cells(page, "multijitter", 9) is not None
             assert row_cells(page, "multijitter", 4) is None
-            assert change(page, "trials", 8)[1] is None
-            assert change(page, "spp", 64)[1] is None
+            assert change(page, "trials", 8) is None
+            assert change(page, "spp", 64) is None
 
             bad = tmp_path / "bad.toml"
             bad.write_text("[camera\nresolution = ")
@@ -131,7 +131,7 @@ def test_the_page_in_chromium(tmp_path):
                     ("right", "oa", None, ("oa", 64)),
                     ("spp", 8, "sampler 'oa' cannot make 8 samples per pixel", None),
                     ("spp", 25, None, ("oa", 25))]:          # and the server still serves
-                _, message = change(page, which, value)
+                message = change(page, which, value)
                 if row is not None:
                     assert message is None and row_cells(page, *row) is not None, message
                     continue
