@@ -77,17 +77,6 @@ def fill_owen(first, block, spp, scratch, digits, seeds, lens_order, time_order,
                 scratch[4, k] = t_open + _owen(digits[i, 4], seeds[p, 4]) * (t_close - t_open)
 
 
-@_jit(inline=True)
-def _shuffle(order, draws, start, size):
-    """Fisher-Yates of order[start:start + size] (already 0 .. size-1) by the bounded
-    draws[start + i] of step i (`raytrace.streams.fisher_yates`)."""
-    for i in range(size - 1, 0, -1):
-        r = draws[start + i]
-        held = order[start + r]
-        order[start + r] = order[start + i]
-        order[start + i] = held
-
-
 def _fisher_yates_table(largest):
     """Every outcome of Fisher-Yates on 2 .. ``largest`` elements, flat int8: the
     permutation of n elements whose step s drew r_s (0 <= r_s <= s) at row
@@ -115,9 +104,26 @@ _FY_TABLE, _FY_OFFSET, _FACTORIALS = _fisher_yates_table(_TABLE_LARGEST)
 
 
 @_jit(inline=True)
+def _bounded(word, n):
+    """A 32-bit word bounded to 0 .. n-1 by the high half of word * n."""
+    return np.int64((word * np.uint64(n)) >> np.uint64(32))
+
+
+@_jit(inline=True)
 def _shuffle_words(order, draws, start, size):
     """order[start:start + size] set to 0 .. size-1, then Fisher-Yates by the words
     draws[start + s] bounded to s + 1 at step s (`raytrace.streams.fisher_yates`)."""
+    if size == 4:
+        # multijitter's 4 x 4 grid at 16 spp, written out: constant trip counts let LLVM
+        # unroll it (a 16-point pattern 12.0 against 15.6 ns a sample, sizes at run time)
+        index = (_bounded(draws[start + 1], 2) + 2 * _bounded(draws[start + 2], 3)
+                 + 6 * _bounded(draws[start + 3], 4))
+        row = _FY_OFFSET[4] + 4 * index
+        order[start] = _FY_TABLE[row]
+        order[start + 1] = _FY_TABLE[row + 1]
+        order[start + 2] = _FY_TABLE[row + 2]
+        order[start + 3] = _FY_TABLE[row + 3]
+        return
     if 2 <= size <= _TABLE_LARGEST:
         index = 0
         for s in range(1, size):
@@ -164,17 +170,19 @@ def _pixel_words(p, purpose, spp, key0, key1, words):
 
 
 @_jit
-def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, out_x, out_y):
+def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, out, row):
     """One pixel's multi-jittered pattern from its ``purpose`` words
-    (`raytrace.streams.multijitter_stream`, number for number) into out_x, out_y: pi_i's
-    Fisher-Yates step s reads word 2 of sample i q + s, sigma_j's word 3 of j m + s."""
-    pi, sigma = ints[2], ints[3]
+    (`raytrace.streams.multijitter_stream`, number for number) into out[row] (x) and
+    out[row + 1] (y): pi_i's Fisher-Yates step s reads word 2 of sample i q + s, sigma_j's
+    word 3 of j m + s."""
+    # rows taken once: a view made per call or per loop costs a reference count each
+    pi, sigma, draws_pi, draws_sigma = ints[2], ints[3], words[2], words[3]
     _pixel_words(p, purpose, spp, key0, key1, words)
     # the shuffles read their bounded draws straight from the words (no pass of their own)
     for i in range(m):
-        _shuffle_words(pi, words[2], i * q, q)
+        _shuffle_words(pi, draws_pi, i * q, q)
     for j in range(q):
-        _shuffle_words(sigma, words[3], j * m, m)
+        _shuffle_words(sigma, draws_sigma, j * m, m)
     n = float(spp)
     # x / n is x * (1 / n) exactly when n is a power of two (numpy divides)
     inverse = 1.0 / n if spp & (spp - 1) == 0 else 0.0
@@ -184,11 +192,11 @@ def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, out_x, 
             x = _uniform(words[0, k]) + float(i * q + pi[k])
             y = _uniform(words[1, k]) + float(j * m + sigma[j * m + i])
             if inverse != 0.0:
-                out_x[k] = min(x * inverse, ONE_MINUS)
-                out_y[k] = min(y * inverse, ONE_MINUS)
+                out[row, k] = min(x * inverse, ONE_MINUS)
+                out[row + 1, k] = min(y * inverse, ONE_MINUS)
             else:
-                out_x[k] = min(x / n, ONE_MINUS)
-                out_y[k] = min(y / n, ONE_MINUS)
+                out[row, k] = min(x / n, ONE_MINUS)
+                out[row + 1, k] = min(y / n, ONE_MINUS)
 
 
 @_jit
@@ -253,23 +261,34 @@ def _nqueens_pattern(p, purpose, spp, base, key0, key1, words, out_x, out_y):
 
 
 @_jit(inline=True)
-def _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u,
-             words):
-    """Pixel p's purpose-1 words: its time uniforms into time_u and its lens and time
-    padding permutations (Fisher-Yates) into lens_order[:spp] and time_order[:spp]."""
-    _pixel_words(p, 1, spp, key0, key1, words)
+def _padding_order(order, draws, spp):
+    """order[:spp] the Fisher-Yates permutation whose step s takes the word draws[s]
+    bounded to s + 1 (`raytrace.streams.fisher_yates`)."""
     for j in range(spp):
-        w0, w1, w2 = words[0, j], words[1, j], words[2, j]
-        time_u[j] = _uniform(w0)
-        lens_order[j] = j
-        time_order[j] = j
-        # keep the draws of step j past spp until the shuffle reads them
-        lens_order[spp + j] = np.int64((w1 * np.uint64(j + 1)) >> np.uint64(32))
-        time_order[spp + j] = np.int64((w2 * np.uint64(j + 1)) >> np.uint64(32))
+        order[j] = j
+    # each step's bound from its word inside the chain of swaps: the products do not
+    # wait on the swaps, and no pass stores them first (16 spp: 5.1 against 7.8 ns a sample)
+    for s in range(spp - 1, 0, -1):
+        r = _bounded(draws[s], s + 1)
+        held = order[r]
+        order[r] = order[s]
+        order[s] = held
+
+
+@_jit(inline=True)
+def _padding(p, spp, key0, key1, time_uniforms, permute_lens, permute_time, lens_order,
+             time_order, time_u, words):
+    """Pixel p's purpose-1 words: its time uniforms into time_u (if ``time_uniforms``) and
+    its lens and time padding permutations (Fisher-Yates) into lens_order[:spp] and
+    time_order[:spp]."""
+    _pixel_words(p, 1, spp, key0, key1, words)
+    if time_uniforms:
+        for j in range(spp):
+            time_u[j] = _uniform(words[0, j])
     if permute_lens:
-        _shuffle(lens_order[:spp], lens_order[spp:], 0, spp)
+        _padding_order(lens_order, words[1], spp)
     if permute_time:
-        _shuffle(time_order[:spp], time_order[spp:], 0, spp)
+        _padding_order(time_order, words[2], spp)
 
 
 @_jit
@@ -283,8 +302,8 @@ def fill_owen_streams(first, block, spp, scratch, pixels, key0, key1, digits, le
     for q_ in range(block):
         p = np.uint64(pixels[first + q_])
         if permute_lens or permute_time:
-            _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u,
-                     words)
+            _padding(p, spp, key0, key1, False, permute_lens, permute_time, lens_order, time_order,
+                     time_u, words)
         s0, s1, s2, s3 = _philox(_U0, p, _U4, _U0, key0, key1)
         s4, _, _, _ = _philox(_U1, p, _U4, _U0, key0, key1)
         for j in range(spp):
@@ -317,8 +336,8 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
     for q_ in range(block):
         p = np.uint64(pixels[first + q_])
         if has_time or permute_lens or permute_time:
-            _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u,
-                     words)
+            _padding(p, spp, key0, key1, has_time, permute_lens, permute_time, lens_order,
+                     time_order, time_u, words)
         for purpose, wanted, row in ((2, patterned_pixel, 0), (3, lens and patterned_lens, 2)):
             if not wanted:
                 continue
@@ -331,8 +350,7 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
                 _pmj02_pattern(p, purpose, spp, base, key0, key1, words, points_u64,
                                patterns[row], patterns[row + 1])
             else:
-                _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, patterns[row],
-                                     patterns[row + 1])
+                _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, patterns, row)
         if stratified_words:
             _pixel_words(p, 0, spp, key0, key1, words)
         if plain:

@@ -30,8 +30,8 @@ def fill_array_streams(first, block, spp, scratch, pixels, key0, key1, lens, has
     for q_ in range(block):
         p = np.uint64(pixels[first + q_])
         if permute_lens or permute_time:
-            _padding(p, spp, key0, key1, permute_lens, permute_time, lens_order, time_order, time_u,
-                     words)
+            _padding(p, spp, key0, key1, False, permute_lens, permute_time, lens_order, time_order,
+                     time_u, words)
         offset = 0                         # a shifted table's first column of this group
         for g in range(groups.shape[0]):
             purpose, dim, cols = groups[g, 0], groups[g, 1], groups[g, 2:]

@@ -235,8 +235,8 @@ def _pixel_means(source, count, spp, samples, time_index, uniforms_pixel, unifor
     per_block = max(1, BLOCK_SAMPLES // spp)
     scratch = np.zeros((_ROWS, per_block * spp))
     timed = has_time or t_open != 0.0
-    # one pixel's padding orders (and, past spp, its Fisher-Yates draws) and time uniforms
-    stream_lens, stream_time = np.zeros(2 * spp, dtype=np.int64), np.zeros(2 * spp, dtype=np.int64)
+    # one pixel's padding orders and time uniforms
+    stream_lens, stream_time = np.zeros(spp, dtype=np.int64), np.zeros(spp, dtype=np.int64)
     stream_u = np.zeros(spp)
     # one pixel's multi-jittered pixel and lens patterns, and their permutations' work
     patterns = np.zeros((4, spp)) if patterned_pixel or patterned_lens else np.zeros((4, 1))
