@@ -169,8 +169,8 @@ def _pixel_words(p, purpose, spp, key0, key1, words):
     _pair_words(p, purpose, 0, spp, key0, key1, words)
 
 
-@_jit
-def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, out, row):
+@_jit(inline=True)
+def _multijitter_grid(p, purpose, spp, m, q, key0, key1, ints, words, out, row):
     """One pixel's multi-jittered pattern from its ``purpose`` words
     (`raytrace.streams.multijitter_stream`, number for number) into out[row] (x) and
     out[row + 1] (y): pi_i's Fisher-Yates step s reads word 2 of sample i q + s, sigma_j's
@@ -197,6 +197,20 @@ def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, out, ro
             else:
                 out[row, k] = min(x / n, ONE_MINUS)
                 out[row + 1, k] = min(y / n, ONE_MINUS)
+
+
+@_jit
+def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, out, row):
+    """`_multijitter_grid` for any m x q grid."""
+    _multijitter_grid(p, purpose, spp, m, q, key0, key1, ints, words, out, row)
+
+
+@_jit
+def _multijitter_pattern16(p, purpose, key0, key1, ints, words, out, row):
+    """`_multijitter_grid` for the 4 x 4 grid of 16 spp (the default count): with its
+    sizes constant LLVM unrolls and vectorises every loop (a rect-lens render, pixel and
+    lens patterns, one thread: 18.6-20.8 against 15.1-17.1 M rays/s)."""
+    _multijitter_grid(p, purpose, 16, 4, 4, key0, key1, ints, words, out, row)
 
 
 @_jit
@@ -349,6 +363,8 @@ def fill_streams(first, block, spp, scratch, pixels, key0, key1, jittered, cells
             elif kind == 3:
                 _pmj02_pattern(p, purpose, spp, base, key0, key1, words, points_u64,
                                patterns[row], patterns[row + 1])
+            elif m == 4 and q == 4:
+                _multijitter_pattern16(p, purpose, key0, key1, ints, words, patterns, row)
             else:
                 _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, patterns, row)
         if stratified_words:

@@ -173,6 +173,18 @@ def test_the_numpy_and_compiled_engines_draw_the_same_stream_samples():
                                                      rng=9, engine="numba")), (sampler, spp)
 
 
+@pytest.mark.parametrize("spp", [4, 6, 16, 36, 64])
+def test_the_engines_agree_on_every_multijittered_grid_path(spp):
+    """The kernel's shuffles take four paths by size (a written-out 4, a table up to 6, a
+    loop above) and a 4 x 4 grid its own compiled pattern: each against numpy, pixel
+    and lens patterns both, with the lens padding permutation."""
+    scene = raytrace.scene.variant("rect-defocus", resolution=[8, 6])
+    for sampler in ("multijitter", "nrooks"):
+        a = raytrace.render(scene, sampler, spp, rng=spp, engine="numpy")
+        b = raytrace.render(scene, sampler, spp, rng=spp, engine="numba")
+        assert np.array_equal(a, b), (sampler, spp)
+
+
 def test_tiles_depend_on_spp_alone_and_hold_bounded_rays():
     for spp in (1, 2, 3, 16, 100, 4096, 1 << 20):
         tile = tile_pixels(spp)
