@@ -21,16 +21,18 @@ from samplers.kernels import jit as _jit
 
 from .worlds import DEPTH_TIE
 from samplers import balanced_factors
-from samplers.kernels import available
+from samplers.kernels import available, drop_stale_caches
 
 from ._fill import fill_owen as _fill_owen, fill_samples as _fill_samples
 from ._fill import fill_owen_streams as _fill_owen_streams, fill_strata as _fill_strata
-from ._fill import fill_streams as _fill_streams
+from ._fill_streams import fill_streams as _fill_streams
 from ._fill_arrays import fill_array_streams as _fill_array_streams
 from ._kernel_params import (APERTURES, camera_parameters, checkerboard_parameters,  # noqa: F401
                              rectangle_parameters)
 
 _KEEP = 1.0 - DEPTH_TIE          # worlds.shade_rectangles' tie rule
+# numba keys a kernel's cache by its own file alone; these compile in the fills' and worlds'
+drop_stale_caches(__file__, ("_fill*.py", "_kernels.py", "worlds.py"), "raytrace-kernels")
 
 
 # fdlibm's minimax kernels for sin and cos on [-pi/4, pi/4] (k_sin.c, k_cos.c): within

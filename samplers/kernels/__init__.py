@@ -13,7 +13,8 @@ computes from the same draws:
 - `philox4x32_words`: the counter-based generator of `samplers._streams` (Philox4x32-10);
 - `zsobol_points`, `dithered_points`: the screen samplers' patterns from the image's
   draws and the pixels' coordinates;
-- `cmj_point`: one point of `cmj` from its index and its pattern's index.
+- `cmj_point`: one point of `cmj` from its index and its pattern's index;
+- `drop_stale_caches`: cached kernels dropped when a source they compile in changes.
 """
 
 from __future__ import annotations
@@ -22,8 +23,12 @@ from ._base import (ONE_MINUS, available, coded_permutations, jit, multijitter_p
                     oa_points, owen_coordinate, philox4x32_words, pmj02_points, stratum_coordinate)
 from ._cmj import cmj_point, kensler_permute, kensler_randfloat
 from ._screen import dithered_points, zsobol_points
+from ._stale import drop_stale_caches
 
-__all__ = ["ONE_MINUS", "available", "cmj_point", "coded_permutations", "dithered_points", "jit",
-           "kensler_permute", "kensler_randfloat", "multijitter_points", "numba", "oa_points",
+# numba keys a kernel's cache by its own file; these compile in each other's (`_stale`)
+drop_stale_caches(__file__, ("*.py",), "samplers-kernels")
+
+__all__ = ["ONE_MINUS", "available", "cmj_point", "coded_permutations", "dithered_points",
+           "drop_stale_caches", "jit", "kensler_permute", "kensler_randfloat", "multijitter_points", "numba", "oa_points",
            "owen_coordinate", "philox4x32_words", "pmj02_points", "stratum_coordinate",
            "zsobol_points"]
