@@ -40,6 +40,22 @@ def test_caches_go_when_a_source_changes_and_stay_while_none_does(tmp_path):
     assert drop_stale_caches(str(kernel), ("*.py",), "t") == 0
 
 
+def test_a_symlinked_spelling_of_the_folder_keeps_the_caches(tmp_path):
+    """The tour runs raytrace through a symlink while the suite imports it directly:
+    the two spellings must not drop the shared caches in turn."""
+    real = tmp_path / "pkg"
+    real.mkdir()
+    (real / "kernel.py").write_text("")
+    link = tmp_path / "link"
+    link.symlink_to(real)
+    cache = _caches(real)
+    assert drop_stale_caches(str(real / "kernel.py"), ("*.py",), "t") == 2
+    _caches(real)
+    assert drop_stale_caches(str(link / "kernel.py"), ("*.py",), "t") == 0
+    assert drop_stale_caches(str(real / "kernel.py"), ("*.py",), "t") == 0
+    assert len(list(cache.glob("*.nb?"))) == 2
+
+
 def test_an_unwritable_folder_does_not_stop_the_import(tmp_path):
     kernel = tmp_path / "kernel.py"
     kernel.write_text("")

@@ -21,12 +21,16 @@ SAMPLERS_SOURCES = (os.path.join(_HERE, "*.py"), os.path.join(os.path.dirname(_H
 
 
 def sources_stamp(patterns):
-    """Path, mtime (ns) and size of every file the glob ``patterns`` match, one a line."""
-    paths = sorted({path for pattern in patterns for path in glob.glob(pattern)})
+    """Folder and file name, mtime (ns) and size of every file the glob ``patterns``
+    match, one a line. Names, not paths: the same sources reached through a symlink or
+    a copy (benchmarks/tour.py links raytrace/ into its folder) give the same stamp, so
+    two spellings of one folder do not drop each other's caches in turn."""
+    paths = sorted({os.path.realpath(path) for pattern in patterns for path in glob.glob(pattern)})
     lines = []
     for path in paths:
         status = os.stat(path)
-        lines.append(f"{path} {status.st_mtime_ns} {status.st_size}")
+        name = os.path.join(os.path.basename(os.path.dirname(path)), os.path.basename(path))
+        lines.append(f"{name} {status.st_mtime_ns} {status.st_size}")
     return "\n".join(lines)
 
 
