@@ -116,7 +116,8 @@ def _shuffle_words(order, draws, start, size):
     draws[start + s] bounded to s + 1 at step s (`raytrace.streams.fisher_yates`)."""
     if size == 4:
         # multijitter's 4 x 4 grid at 16 spp, written out: constant trip counts let LLVM
-        # unroll it (a 16-point pattern 12.0 against 15.6 ns a sample, sizes at run time)
+        # unroll it (a 16-point pattern 12.0 against 15.6 ns a sample, sizes at run time,
+        # in one ad-hoc numba loop)
         index = (_bounded(draws[start + 1], 2) + 2 * _bounded(draws[start + 2], 3)
                  + 6 * _bounded(draws[start + 3], 4))
         row = _FY_OFFSET[4] + 4 * index

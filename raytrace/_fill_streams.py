@@ -57,7 +57,8 @@ def _multijitter_pattern(p, purpose, spp, m, q, key0, key1, ints, words, out, ro
 def _multijitter_pattern16(p, purpose, key0, key1, ints, words, out, row):
     """`_multijitter_grid` for the 4 x 4 grid of 16 spp (the default count): with its
     sizes constant LLVM unrolls and vectorises every loop (a rect-lens render, pixel and
-    lens patterns, one thread: 18.6-20.8 against 15.1-17.1 M rays/s)."""
+    lens patterns, one thread, fresh caches, processes alternating: 18.6-20.8 against
+    15.1-17.1 M rays/s, one run of the latter at 11.1 in a slow spell left out)."""
     _multijitter_grid(p, purpose, 16, 4, 4, key0, key1, ints, words, out, row)
 
 

@@ -207,8 +207,9 @@ def error_spectrum_figure(result, path):
 
 def coverage_figure(result, path):
     """Coverage against R: a panel per method (Student-t, bootstrap-t) and per subject
-    (integrand, scene), a line per sampler with its binomial SE, the nominal 95 % and the
-    band a correct interval stays in (2 SE of the binomial count) dashed."""
+    (integrand, scene), a line per sampler with its binomial SE as error bars (the
+    controls dashed), the nominal 95 % as a grey line and, on the scene, each sampler's
+    ceiling 1 - (pixel groups whose R replicates all agree and miss) dotted."""
     plt = pyplot()
     subjects = [key for key in ("integrand", "scene") if result[key] is not None]
     fig, axes = plt.subplots(len(subjects), 2, figsize=(11, 4.2 * len(subjects)),

@@ -26,9 +26,9 @@ from ._screen import dithered_points, zsobol_points
 from ._stale import drop_stale_caches
 
 # numba keys a kernel's cache by its own file; these compile in each other's (`_stale`)
-drop_stale_caches(__file__, ("*.py",), "samplers-kernels")
+drop_stale_caches(__file__, (), "samplers-kernels")
 
 __all__ = ["ONE_MINUS", "available", "cmj_point", "coded_permutations", "dithered_points",
-           "drop_stale_caches", "jit", "kensler_permute", "kensler_randfloat", "multijitter_points", "numba", "oa_points",
-           "owen_coordinate", "philox4x32_words", "pmj02_points", "stratum_coordinate",
+           "drop_stale_caches", "jit", "kensler_permute", "kensler_randfloat",
+           "multijitter_points", "numba", "oa_points", "owen_coordinate", "philox4x32_words", "pmj02_points", "stratum_coordinate",
            "zsobol_points"]

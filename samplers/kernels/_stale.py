@@ -37,7 +37,7 @@ def sources_stamp(patterns):
 def drop_stale_caches(module_file, patterns, name):
     """Delete numba's caches (``*.nbi``, ``*.nbc``) beside ``module_file`` (its folder's
     __pycache__) when the stamp of the files matching ``patterns`` (globs in that folder)
-    and samplers' kernel sources differs from the one recorded there as
+    and of samplers' kernel sources (always included) differs from the one recorded there as
     ``name``.stamp; then record it. Returns the number of files deleted. Nothing that
     cannot be read or written stops an import."""
     folder = os.path.dirname(os.path.abspath(module_file))
