@@ -4,6 +4,7 @@ import io
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -149,3 +150,19 @@ def test_without_panel_the_command_says_what_to_install(monkeypatch, capsys):
     assert main(["explore", "--no-browser"]) == 2
     err = capsys.readouterr().err.strip()
     assert err == "samplab: error: samplab explore needs Panel: pip install 'samplab[explore]' (or make explore)"
+
+
+def test_positive_error_is_red_as_in_every_figure():
+    """One sign convention (issue 36): the page's error palette is the figures'
+    `ERROR_CMAP` sampled from its negative end (blue) to its positive end (red)."""
+    from matplotlib.colors import to_rgb
+
+    from analysis.explore._page import Column
+    from analysis.figures.style import ERROR_CMAP, error_palette
+
+    palette = Column("A").error_mapper.palette
+    low, high = to_rgb(palette[0]), to_rgb(palette[-1])
+    assert low[2] > low[0] and high[0] > high[2], (palette[0], palette[-1])   # blue .. red
+    assert list(palette) == error_palette(len(palette)) and ERROR_CMAP == "RdBu_r"
+    notebooks = Path(ROOT, "notebooks").glob("*.ipynb")
+    assert not [p.name for p in notebooks if 'cmap=\\"RdBu\\"' in p.read_text()]

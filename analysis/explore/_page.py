@@ -56,9 +56,13 @@ class Column:
     """The pictures of one sampler: render, signed error, pattern with strata, periodogram."""
 
     def __init__(self, label, error_mapper=None):
-        from bokeh.palettes import Greys256, RdBu11, Viridis256, interp_palette
+        from bokeh.palettes import Greys256, Viridis256
 
-        diverging = interp_palette(RdBu11[::-1], 255)
+        from ..figures.style import error_palette
+
+        # the figures' colour map (positive error red): Bokeh's RdBu11 runs blue to red,
+        # reversed it had drawn positive error blue
+        diverging = error_palette(255)
         self.label = label
 
         self.render, self.render_source, _ = _image_figure(f"{label}: render", Greys256, 0, 1)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .style import pyplot, save
+from .style import ERROR_CMAP, pyplot, save
 
 def gallery_samplers():
     """Every per-pixel sampler (the screen samplers need a screen), in registry order."""
@@ -136,7 +136,7 @@ def _images(path, panels, title, cmap="gray"):
     lim = max([float(np.abs(image).max()) for _, image, sym in panels if sym] + [1e-9])
     for ax, (name, image, symmetric) in zip(np.atleast_1d(axes), panels):
         if symmetric:
-            im = ax.imshow(image, cmap="RdBu_r", vmin=-lim, vmax=lim)
+            im = ax.imshow(image, cmap=ERROR_CMAP, vmin=-lim, vmax=lim)
             fig.colorbar(im, ax=ax, shrink=0.8)
         else:
             ax.imshow(image, cmap=cmap, vmin=0, vmax=1)

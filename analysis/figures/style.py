@@ -14,6 +14,21 @@ RC = {
     "image.cmap": "viridis",
 }
 
+#: the colour map of every signed error (render minus exact): positive (too bright) red,
+#: negative blue, zero white; the explorer's palette is sampled from it (`error_palette`)
+ERROR_CMAP = "RdBu_r"
+
+
+def error_palette(n=255):
+    """``n`` hex colours of `ERROR_CMAP` from its negative end to its positive end, for
+    the plots that are not matplotlib's (the explorer's Bokeh images)."""
+    import matplotlib
+    import numpy as np
+    from matplotlib.colors import to_hex
+
+    cmap = matplotlib.colormaps[ERROR_CMAP]
+    return [to_hex(c) for c in cmap(np.linspace(0, 1, n))]
+
 
 def pyplot():
     """matplotlib.pyplot with samplab's style, on the Agg backend (no screen needed)
