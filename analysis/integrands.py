@@ -9,6 +9,7 @@ and Tuffin's (2023) study of RQMC confidence intervals (``sum-ueu``, ``ind-sum-n
 
 from __future__ import annotations
 
+import difflib
 import itertools
 import math
 from dataclasses import dataclass, field
@@ -177,4 +178,7 @@ def get_integrand(name) -> Integrand:
     try:
         return INTEGRANDS[name]
     except (KeyError, TypeError):
-        raise ValueError(f"unknown integrand {name!r}; valid names: {', '.join(INTEGRANDS)}") from None
+        close = difflib.get_close_matches(name, INTEGRANDS, n=1) if isinstance(name, str) else []
+        hint = f"did you mean {close[0]}? " if close else ""
+        raise ValueError(f"unknown integrand {name!r}; {hint}valid names: "
+                         f"{', '.join(INTEGRANDS)}") from None

@@ -306,13 +306,19 @@ def load_scene(name_or_path) -> Scene:
     if not path.suffix and (SCENE_DIR / f"{text}.toml").exists():
         path = SCENE_DIR / f"{text}.toml"
     if not path.exists():
-        raise ValueError(f"unknown scene {text!r}: not a file, and not a built-in scene "
-                         f"({', '.join(builtin_scenes())})")
+        close = difflib.get_close_matches(text, builtin_scenes(), n=1, cutoff=0.6)
+        hint = f"did you mean {close[0]}? " if close else ""
+        raise ValueError(f"unknown scene {text!r}: not a file, and not a built-in scene; "
+                         f"{hint}built-in: {', '.join(builtin_scenes())}")
     if path.is_dir():
         raise ValueError(f"scene {text!r} is a folder; give a scene file (TOML) or a built-in "
                          f"scene ({', '.join(builtin_scenes())})")
     try:
-        data = tomllib.loads(path.read_text())
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except UnicodeDecodeError:
+        # a bare "'utf-8' codec can't decode byte 0xd0" named neither the file nor the cause
+        raise ValueError(f"scene {text!r} is not a UTF-8 text file; a scene file is TOML "
+                         "text (docs/scene-format.md)") from None
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{path}: not valid TOML: {exc}") from None
     try:

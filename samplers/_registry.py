@@ -3,11 +3,13 @@ and compiled form (`samplers._builtin` registers the built-in ones)."""
 
 from __future__ import annotations
 
+import os
+import traceback
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Callable
 
-from ._source import CompiledForm
+from ._source import CompiledForm, check_points
 
 
 DEFAULT_CLAIMS = ("replicates_independent", "in_unit_cube", "unbiased", "projections_even")
@@ -56,8 +58,37 @@ class SamplerInfo:
     registered: bool = True
 
     def __call__(self, *args, **keywords):
-        """``function(*args, **keywords)``: the sampler's points."""
-        return self.function(*args, **keywords)
+        """``function(*args, **keywords)``: the sampler's points, checked (see above)."""
+        try:
+            points = self.function(*args, **keywords)
+        except ValueError:
+            raise
+        except TypeError as exc:
+            if _raised_in_samplers(exc):
+                raise                   # check_int and the like, refusing an argument
+            raise self._fault(exc) from exc
+        except MemoryError:
+            raise
+        except Exception as exc:
+            raise self._fault(exc) from exc
+        return check_points(points, _shape(args, keywords), f"sampler {self.where} returned")
+
+    @property
+    def where(self) -> str:
+        """The sampler's name, quoted, with where its function comes from when the
+        name does not say it: for messages."""
+        module = getattr(self.function, "__module__", None) or ""
+        if ":" in self.name or module.split(".")[0] == "samplers":
+            return repr(self.name)
+        origin = self.reference if ":" in self.reference else (
+            f"{module}:{getattr(self.function, '__qualname__', '?')}")
+        return f"{self.name!r} ({origin})"
+
+    def _fault(self, exc):
+        """ValueError naming the sampler, the exception and the line that raised it."""
+        own = getattr(getattr(self.function, "__code__", None), "co_filename", None)
+        return ValueError(f"sampler {self.where} failed{_location(exc, own)}: "
+                          f"{type(exc).__name__}: {_one_line(exc)}")
 
     def __reduce__(self):
         # a registered sampler travels to worker processes by name (its size predicate
@@ -93,6 +124,46 @@ class SamplerInfo:
         raise ValueError(f"{what}={n} is not a sample count sampler {self.name!r} takes{reason}")
 
 
+def _shape(args, keywords):
+    """The shape a call ``(n, dim, batch=)`` must return: (n, dim) or (batch, n, dim),
+    None where the call leaves a size to the function (an unstated dim)."""
+    import operator
+
+    def size(value):
+        try:
+            return operator.index(value)
+        except TypeError:
+            return None
+    n = size(args[0] if args else keywords.get("n"))
+    dim = size(args[1] if len(args) > 1 else keywords.get("dim"))
+    batch = keywords.get("batch")
+    return (n, dim) if batch is None else (size(batch), n, dim)
+
+
+def _raised_in_samplers(exc):
+    frames = traceback.extract_tb(exc.__traceback__)
+    return bool(frames) and os.path.dirname(os.path.abspath(frames[-1].filename)) == _HERE
+
+
+def _location(exc, own=None):
+    """' at file, line k' of the innermost frame in the file ``own`` (the plugin's, where
+    its fault most likely lies) or else the innermost frame (a SyntaxError's own place),
+    or '' without a traceback."""
+    if isinstance(exc, SyntaxError) and exc.filename:
+        return f" at {exc.filename}, line {exc.lineno}"
+    frames = traceback.extract_tb(exc.__traceback__)
+    mine = [frame for frame in frames if own is not None and frame.filename == own]
+    frame = (mine or frames or [None])[-1]
+    return f" at {frame.filename}, line {frame.lineno}" if frame is not None else ""
+
+
+def _one_line(exc):
+    if isinstance(exc, SyntaxError):
+        return exc.msg
+    return " ".join(str(exc).split()) or "(no message)"
+
+
+_HERE = os.path.dirname(os.path.abspath(__file__))
 _REGISTRY: dict[str, SamplerInfo] = {}
 
 
@@ -196,9 +267,15 @@ def info(name) -> SamplerInfo:
     if isinstance(name, str) and (":" in name or name in _entry_points()):
         function = load_function(name)
         summary = ((function.__doc__ or "").strip().splitlines() or [""])[0]
-        register(name, function, summary=summary or f"loaded from {name}", reference=name)
+        point = _entry_points().get(name)
+        register(name, function, summary=summary or f"loaded from {name}",
+                 reference=name if point is None else point.value)
         return _REGISTRY[name]
-    raise ValueError(f"unknown sampler {name!r}; valid names: {', '.join(names())} "
+    import difflib
+
+    close = difflib.get_close_matches(name, names(), n=1) if isinstance(name, str) else []
+    hint = f"did you mean {close[0]}? " if close else ""
+    raise ValueError(f"unknown sampler {name!r}; {hint}valid names: {', '.join(names())} "
                      "(or module:function, path/to/file.py:function)") from None
 
 
@@ -219,15 +296,15 @@ def load_function(text):
     point's name stands for; ValueError saying what is missing."""
     import importlib
     import importlib.util
-    import os
 
     points = _entry_points()
     if text in points:
         try:
             function = points[text].load()
         except Exception as exc:              # a plugin's own import error, named
-            raise ValueError(f"sampler {text!r}: its entry point "
-                             f"{points[text].value!r} does not load ({exc})") from None
+            raise ValueError(f"sampler {text!r}: its entry point {points[text].value!r} does "
+                             f"not load{_location(exc)} ({type(exc).__name__}: "
+                             f"{_one_line(exc)})") from None
     else:
         where, _, attr = text.rpartition(":")
         if where.endswith(".py"):
@@ -236,12 +313,21 @@ def load_function(text):
             spec = importlib.util.spec_from_file_location(
                 os.path.splitext(os.path.basename(where))[0], where)
             module = importlib.util.module_from_spec(spec)
-            spec.loader.exec_module(module)
+            try:
+                spec.loader.exec_module(module)
+            except Exception as exc:          # the plugin's own syntax or import-time error
+                raise ValueError(f"sampler {text!r}: {where} does not load"
+                                 f"{_location(exc, spec.origin)} "
+                                 f"({type(exc).__name__}: {_one_line(exc)})") from None
         else:
             try:
                 module = importlib.import_module(where)
             except ImportError as exc:
                 raise ValueError(f"sampler {text!r}: cannot import module {where!r} ({exc})") from None
+            except Exception as exc:
+                raise ValueError(f"sampler {text!r}: module {where!r} does not load"
+                                 f"{_location(exc)} ({type(exc).__name__}: "
+                                 f"{_one_line(exc)})") from None
         function = getattr(module, attr, None)
     if not callable(function):
         raise ValueError(f"sampler {text!r}: no function {text.rpartition(':')[2]!r} there")

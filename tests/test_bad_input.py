@@ -183,3 +183,14 @@ def test_every_json_output_is_strict_json(tmp_path):
             strict_json(out.stdout)
     ref = samplab("reference", "--scene", "checker-front", "-o", str(tmp_path / "r.npy"))
     strict_json(ref.stdout)
+
+
+@pytest.mark.parametrize("content", [bytes(range(0xd0, 0x100)) * 3,
+                                     "title = 'caf\u00e9'\n".encode("latin-1")])
+def test_a_binary_or_latin1_scene_file_is_named(tmp_path, content):
+    """Issue 36: a bare "'utf-8' codec can't decode byte 0xd0 in position 0" named neither."""
+    path = tmp_path / "s.toml"
+    path.write_bytes(content)
+    refused(samplab("reference", "--scene", str(path), "-o", str(tmp_path / "r.npy")),
+            repr(str(path)), "not a UTF-8 text file")
+    assert [p.name for p in tmp_path.iterdir()] == ["s.toml"]

@@ -26,6 +26,20 @@ def run(*args, cwd=None):
     (["reference", "--scene", "checker-front", "--resolution", "100000x100000", "-o", "{tmp}/r.npy"],
      "needs about"),
     (["figures", "-o", "{tmp}/new", "--only", "foo"], "unknown figure 'foo'"),
+    # issue 36: a misspelt name is answered as a misspelt scene key is
+    (["table", "--samplers", "sobolowen"], "did you mean sobol-owen?"),
+    (["convergence", "--integrand", "dsk", "-o", "{tmp}/c.png"], "did you mean disk?"),
+    (["table", "--scene", "checker-frnt"], "did you mean checker-front?"),
+    # `--samplers ''` ran all 15; a repeated option let the last win; `--sampler` was an
+    # abbreviation of `--samplers`; `--seed -1` was numpy's "expected non-negative integer"
+    (["table", "--samplers", ""], "--samplers '' names nothing"),
+    (["table", "--seed", "1", "--seed", "2"], "argument --seed: given twice"),
+    (["samples", "uniform", "-n", "4", "--n", "8"], "argument -n/--n: given twice"),
+    (["table", "--sampler", "uniform"], "unrecognized arguments: --sampler"),
+    (["table", "--seed", "-1"], "argument --seed: expected a non-negative integer, got '-1'"),
+    (["discrepancy", "uniform", "-n", "4", "--seed", "-1"], "argument --seed: expected"),
+    (["render", "--scene", "checker-front", "--seed", "-1", "-o", "{tmp}/r.png"],
+     "argument --seed: expected"),
 ])
 def test_one_line_exit_2_no_file(tmp_path, args, message):
     args = [a.format(tmp=tmp_path) for a in args]

@@ -25,11 +25,26 @@ class _Formatter(argparse.HelpFormatter):
 
 
 class _Parser(argparse.ArgumentParser):
-    """Usage errors become one line on stderr and exit code 2."""
+    """Usage errors become one line on stderr and exit code 2; an option is spelled in
+    full and given once."""
 
     def __init__(self, *args, **kwargs):
         kwargs.setdefault("formatter_class", _Formatter)
+        # `--sampler` was an abbreviation of `--samplers` wherever no old spelling exists
+        kwargs.setdefault("allow_abbrev", False)
         super().__init__(*args, **kwargs)
+
+    def parse_known_args(self, args=None, namespace=None):
+        self._given = set()
+        return super().parse_known_args(args, namespace)
+
+    def _get_values(self, action, arg_strings):
+        # argparse lets the last of a repeated option win: `--seed 1 --seed 2` ran seed 2
+        if action.option_strings and action.nargs != argparse.SUPPRESS:
+            if action.dest in self._given:
+                raise argparse.ArgumentError(action, "given twice; give it once")
+            self._given.add(action.dest)
+        return super()._get_values(action, arg_strings)
 
     def error(self, message):
         raise UsageError(f"{self.prog}: error: {message}")

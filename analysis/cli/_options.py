@@ -10,6 +10,9 @@ def names(text, option=None):
     """Comma-separated names, or None for an empty or absent option; with ``option``, a
     name given twice is refused (it would make duplicate rows)."""
     values = [n.strip() for n in text.split(",") if n.strip()] if text else None
+    if option is not None and text is not None and not values:
+        # `--samplers ''` read as absent ran every sampler, the opposite of what it says
+        raise ValueError(f"{option} {text!r} names nothing; give at least one name")
     if option is not None and values:
         once(values, option, text)
     return values
@@ -70,7 +73,8 @@ HELP = {
     "seed": "seed of the SeedSequence every repetition is spawned from (default: %(default)s)",
     "scene": "a built-in scene (`samplab scenes`) or a scene file (default: %(default)s)",
     "resolution": "replace the scene's resolution, COLSxROWS (the film window stays)",
-    "workers": "processes or threads working at once (default: all cores)",
+    "workers": "processes or threads working at once, never more than the tasks "
+               "(default: all cores)",
     "progress": "progress bar on stderr (default: only on a terminal)",
     "strategy": STRATEGY_HELP,
     "format": "output format (default: %(default)s)",
@@ -101,8 +105,20 @@ def add_progress(parser):
                         help=HELP["progress"])
 
 
+def seed(text):
+    """A non-negative integer: the type of ``--seed``, so every command names the option
+    (numpy's SeedSequence refused -1 deep in the work, in its own words)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
+    return value
+
+
 def add_seed(parser):
-    parser.add_argument("--seed", type=int, default=0, help=HELP["seed"])
+    parser.add_argument("--seed", type=seed, default=0, help=HELP["seed"])
 
 
 def add_samplers(parser, default="uniform,jittered,sobol-owen", *, positional=False):
