@@ -17,10 +17,31 @@ def _quiet_worker():
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def pool_size(workers, tasks):
+    """The processes to start for ``tasks`` tasks: ``min(workers, tasks)``, at least one.
+
+    A process beyond the tasks only idles (``--workers 1000`` had forked about 740 for
+    2 trials on 2 cores). When the cap cuts a count above the machine's cores, which
+    only an explicit request gives, one line on stderr says so; a default (the cores)
+    capped at fewer tasks is not worth a line.
+    """
+    import os
+    import sys
+
+    size = max(1, min(workers, tasks))
+    if size < workers and workers > (os.cpu_count() or 1):
+        print(f"samplab: workers {workers} capped at {size}, the number of tasks "
+              f"({tasks} to run)", file=sys.stderr)
+    return size
+
+
 @contextlib.contextmanager
-def process_pool(workers):
-    """A ``multiprocessing`` pool of ``workers`` forked processes that ignore SIGINT;
-    terminated at once when the block raises (an interrupt included)."""
+def process_pool(workers, tasks=None):
+    """A ``multiprocessing`` pool of forked processes that ignore SIGINT, terminated at
+    once when the block raises (an interrupt included): ``workers`` of them, or with
+    ``tasks`` given, no more than the tasks (`pool_size`)."""
+    if tasks is not None:
+        workers = pool_size(workers, tasks)
     pool = multiprocessing.get_context("fork").Pool(workers, initializer=_quiet_worker)
     try:
         yield pool

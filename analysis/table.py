@@ -253,7 +253,7 @@ def run_plan(plan, progress=None, *, cancelled=None):
                 results.append(_trial(job))
                 bar.update()
         else:
-            with process_pool(plan.workers) as pool:
+            with process_pool(plan.workers, len(plan.jobs)) as pool:
                 for result in pool.imap(_trial, plan.jobs, chunksize=max(1, plan.trials // 4)):
                     results.append(result)
                     bar.update()

@@ -96,7 +96,7 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None, format="png"
             with tempfile.TemporaryDirectory(prefix="samplab-figures-") as scratch:
                 jobs = [(name, os.path.join(scratch, os.path.basename(paths[name])), quick,
                          gallery_options) for name in names]
-                with process_pool(workers) as pool:
+                with process_pool(workers, len(jobs)) as pool:
                     for name, drawn in pool.imap_unordered(partial(_draw, workers=1), jobs):
                         with open(drawn, "rb") as source, atomic_open(paths[name], "wb") as target:
                             shutil.copyfileobj(source, target)

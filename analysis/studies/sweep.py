@@ -224,7 +224,7 @@ def _run_local(sweep, todo, parts, workers, bar, base):
 
     workers = workers or os.cpu_count() or 1
     case_rows = partial(_indexed_case, seed=sweep.seed, trials=sweep.trials, base_dir=base)
-    with process_pool(workers) as pool:
+    with process_pool(workers, len(todo)) as pool:
         for index, rows in pool.imap_unordered(case_rows, todo):
             _write_part(parts, index, rows)
             bar.update()
@@ -241,8 +241,10 @@ def _run_dask(sweep, todo, parts, workers, scheduler, bar, base, log):
         raise ValueError("--executor dask needs the optional extra: pip install 'samplab[dask]'") from None
     cluster = None
     if scheduler is None:
-        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                               processes=True, dashboard_address=":0")
+        from .._pool import pool_size
+
+        cluster = LocalCluster(n_workers=pool_size(workers or os.cpu_count() or 1, len(todo)),
+                               threads_per_worker=1, processes=True, dashboard_address=":0")
     client = Client(scheduler or cluster)
     try:
         if log is not None and client.dashboard_link:
