@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from concurrent.futures import ThreadPoolExecutor
 import os
+from typing import NamedTuple
 
 import numpy as np
 
@@ -12,6 +13,7 @@ from samplers import as_generator, check_int, check_memory, resolve
 from ._compiled import NUMBA_MIN_RAYS, choose_engine, kernel_tracer, kernels_loaded, stream_plan
 from .camera import ThinLensCamera
 from .samples import camera_samples, check_screen_strategy, sample_groups
+from .streams import render_key, stream_samples, tile_generator, tile_pixels
 from .worlds import shade, world_in_camera
 
 STRATEGIES = ("shuffled", "joint", "identity")
@@ -131,7 +133,6 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     gives the same image for any chunk size, number of workers, engine and window.
     """
     from .scene import load_scene
-    from .streams import render_key, stream_samples, tile_generator, tile_pixels
 
     scene = load_scene(scene)
     sampler, spp = check_render_args(sampler, spp, strategy)
@@ -142,16 +143,12 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     window = _check_region(region, columns, rows)
     check_memory(render_memory(scene, spp, workers, chunk_rays),
                  f"a render at spp = {spp} ({workers} chunks of at least {spp} rays in flight)")
-    gen = as_generator(rng)
-    # a screen sampler draws every chunk from the image's one seed
-    screen_seed = int(gen.integers(0, 2**63)) if sampler.screen else None
-    key = render_key(gen)
+    draws = _render_draws(scene, sampler, spp, strategy, rng)
+    screen_seed, key, plan = draws
     world = world_in_camera(scene.world if world is None else world, camera)
     total = columns * rows
     x0, y0, x1, y1 = window
     wanted = (np.arange(y0, y1)[:, None] * columns + np.arange(x0, x1)[None, :]).ravel()
-    groups = sample_groups(scene)
-    plan = stream_plan(sampler, strategy, groups, spp)
     kernel = None
     if choose_engine(engine, world, len(wanted) * spp) == "numba":
         kernel = kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed, plan, key)
@@ -173,21 +170,18 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
             if kernel is not None:
                 image[pixels] = kernel(pixels)
                 return
-            samples = stream_samples(key, pixels, spp, plan.tables, plan.columns, plan.permute,
-                                     plan.patterns, plan.factors, plan.digits, plan.kind,
-                                     plan.groups, plan.base)
             values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, None,
-                                  samples=samples)
+                                  samples=_streamed_samples(draws, pixels, spp))
             image[pixels] = values.mean(axis=1)
             return
         for t in job:
-            pixels = np.arange(t * tile, min((t + 1) * tile, total))
-            tile_gen = tile_generator(key, t)
             if kernel is not None:
-                image[pixels] = kernel(pixels, tile_gen)
+                pixels = np.arange(t * tile, min((t + 1) * tile, total))
+                image[pixels] = kernel(pixels, tile_generator(key, t))
                 continue
-            values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, tile_gen,
-                                  screen_seed)
+            pixels, samples = _tile_samples(scene, sampler, spp, strategy, draws, t, total)
+            values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, None,
+                                  samples=samples)
             image[pixels] = values.mean(axis=1)
 
     if workers == 1 or len(jobs) == 1:
@@ -199,6 +193,142 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
             list(pool.map(render_chunk, jobs))
     # a window is returned as its own array, not a view into the whole image's buffer
     return np.ascontiguousarray(image.reshape(rows, columns)[y0:y1, x0:x1])
+
+
+def render_samples(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None,
+                   pixels=None):
+    """The camera samples `render` traces in ``pixels``, exactly: same arguments, same draws.
+
+    Parameters
+    ----------
+    scene : Scene or str
+        A scene or a built-in scene name / scene file.
+    sampler : str, callable or SamplerInfo, optional
+        A name from `samplers.names` (or anything `samplers.resolve` takes).
+    spp : int, optional
+        Samples per pixel, ``>= 1``.
+    strategy : {'shuffled', 'joint', 'identity'}, optional
+        How the pixel, lens and time groups are paired, as in `render`.
+    rng : {None, int, SeedSequence, Generator}, optional
+        The ``rng`` of the render whose samples are wanted, normalised with
+        `numpy.random.default_rng`; a Generator must be in the state the render's was
+        (both draw from it), so a seed is the simplest way to name a render.
+    pixels : array_like of int, shape (P, 2), optional
+        (column, row) pairs, ``0 <= column < columns`` and ``0 <= row < rows`` (the
+        ``pixels=`` of a screen sampler, and the order of `render`'s ``region``),
+        repeats allowed; default: every pixel, row by row (flat index
+        ``row * columns + column``).
+
+    Returns
+    -------
+    ndarray, shape (P, spp, sum(sample_groups(scene))), float64
+        In [0, 1): for each pixel its ``spp`` samples in the order the render traces
+        them, the columns those of `camera_samples` (pixel x, y within the pixel, then
+        lens u, v when the aperture is open, then time when something moves while the
+        shutter is open).
+
+    Notes
+    -----
+    A render's samples are a function of its key and the pixel (samplers drawn from the
+    Philox streams) or the pixel's tile (samplers drawn by numpy; the whole tile is drawn
+    and the pixel's rows taken), `raytrace.streams`; the key and a screen sampler's seed
+    are drawn from ``rng`` as `render` draws them. So the samples do not depend on the
+    render's ``world``, ``chunk_rays``, ``workers``, ``engine`` or ``region``: both
+    engines trace these (the numba kernels draw the same streams, tested to 1e-12), and
+    re-tracing them gives the render's pixels (`tests/test_render_samples.py`).
+    `camera_samples` is another draw from the same distribution, not a render's.
+
+    Examples
+    --------
+    The samples ``render(scene, "jittered", 16, rng=7)`` traces in two of its pixels,
+    column 5 of row 3 among them: 16 each, in the pixel (2) and on the lens (2), and
+    jittered puts one in each of the pixel's 4 x 4 strata.
+
+    >>> import raytrace
+    >>> scene = raytrace.scene.variant("rect-defocus", resolution=[8, 6])
+    >>> samples = raytrace.render_samples(scene, "jittered", 16, rng=7, pixels=[(0, 0), (5, 3)])
+    >>> samples.shape
+    (2, 16, 4)
+    >>> len({(int(4 * x), int(4 * y)) for x, y in samples[1, :, :2]})
+    16
+    """
+    from .scene import load_scene
+
+    scene = load_scene(scene)
+    sampler, spp = check_render_args(sampler, spp, strategy)
+    columns, rows = scene.camera.resolution
+    wanted = _check_pixels(pixels, columns, rows)
+    dim = sum(sample_groups(scene))
+    # the samples kept, and one render chunk's rays in flight while a tile is drawn
+    check_memory(8 * dim * spp * len(wanted) + RAY_BYTES * max(CHUNK_RAYS, spp),
+                 f"the samples of {len(wanted)} pixels at spp = {spp}", "; ask for fewer pixels")
+    draws = _render_draws(scene, sampler, spp, strategy, rng)
+    if draws.plan is not None:
+        return _streamed_samples(draws, wanted, spp)
+    out = np.empty((len(wanted), spp, dim))
+    tiles = wanted // tile_pixels(spp)
+    for t in np.unique(tiles):
+        in_tile, samples = _tile_samples(scene, sampler, spp, strategy, draws, t, columns * rows)
+        mine = tiles == t
+        out[mine] = samples[wanted[mine] - in_tile[0]]
+    return out
+
+
+def _check_pixels(pixels, columns, rows):
+    """Flat indices (P,) of ``pixels``, (column, row) pairs (None: every pixel), checked."""
+    if pixels is None:
+        return np.arange(columns * rows)
+    pairs = np.asarray(pixels)
+    if pairs.size == 0:
+        return np.zeros(0, dtype=np.intp)
+    if pairs.dtype.kind not in "iu":
+        raise TypeError(f"pixels must be integer (column, row) pairs, got {pixels!r} "
+                        f"(dtype {pairs.dtype})")
+    if pairs.ndim != 2 or pairs.shape[1] != 2:
+        raise ValueError(f"pixels must have shape (P, 2), (column, row) pairs, got shape "
+                         f"{pairs.shape}; one pixel is [(column, row)]")
+    outside = (pairs[:, 0] < 0) | (pairs[:, 0] >= columns) | (pairs[:, 1] < 0) | (pairs[:, 1] >= rows)
+    if outside.any():
+        column, row = pairs[np.argmax(outside)]
+        raise ValueError(f"pixels must be (column, row) pairs with 0 <= column < {columns} and "
+                         f"0 <= row < {rows} (the image is {columns} x {rows}), got "
+                         f"({column}, {row})")
+    return pairs[:, 1].astype(np.intp) * columns + pairs[:, 0].astype(np.intp)
+
+
+class _Draws(NamedTuple):
+    """What a render draws from its ``rng`` before any pixel, and the plan of its streams."""
+    screen_seed: int | None   # a screen sampler's one seed of the image, else None
+    key: int                  # the render's Philox key (`raytrace.streams`)
+    plan: object              # the `StreamPlan` of the streams, or None: tile generators
+
+
+def _render_draws(scene, sampler, spp, strategy, rng):
+    """The `_Draws` of a render of checked arguments: the one place that draws from
+    ``rng``, so `render` and `render_samples` see the same seed, key and plan."""
+    gen = as_generator(rng)
+    # a screen sampler draws every chunk from the image's one seed; the order of the
+    # draws (seed, then key) is part of what a seed's image is: changing it changes them all
+    screen_seed = int(gen.integers(0, 2**63)) if sampler.screen else None
+    key = render_key(gen)
+    return _Draws(screen_seed, key, stream_plan(sampler, strategy, sample_groups(scene), spp))
+
+
+def _streamed_samples(draws, pixels, spp):
+    """(P, spp, d) samples of ``pixels`` (flat indices) from the streams of ``draws.plan``."""
+    plan = draws.plan
+    return stream_samples(draws.key, pixels, spp, plan.tables, plan.columns, plan.permute,
+                          plan.patterns, plan.factors, plan.digits, plan.kind, plan.groups,
+                          plan.base)
+
+
+def _tile_samples(scene, sampler, spp, strategy, draws, t, total):
+    """(pixels, samples (P, spp, d)) of tile ``t`` of an image of ``total`` pixels, drawn
+    from the tile's generator: the whole tile at once, as its draws depend on the count."""
+    tile = tile_pixels(spp)
+    pixels = np.arange(t * tile, min((t + 1) * tile, total))
+    return pixels, camera_samples(scene, sampler, spp, strategy, tile_generator(draws.key, t),
+                                  len(pixels), pixels, draws.screen_seed)
 
 
 def _check_region(region, columns, rows):
