@@ -114,3 +114,38 @@ def test_counts_of_one_are_singular(tmp_path):
                "-o", str(tmp_path / "p.txt")).returncode == 0
     out = run("analyse", str(tmp_path / "p.txt"))
     assert out.returncode == 0 and ": 1 realisation of 64 points" in out.stdout
+
+
+# Issue 36, outside the command line: what a user of the notebooks sees and commits.
+
+def test_no_notebook_cell_prints_a_return_value():
+    """Cells of 02, 04 and 05 ended on a call whose value Jupyter prints under the figure
+    (``Text(0.5, 1.0, '...')``, ``<matplotlib.legend.Legend ...>``)."""
+    import ast
+    import json
+    from pathlib import Path
+
+    shows = {"print", "display", "show", "app"}       # None, or meant to be shown
+    leaks = []
+    for notebook in sorted((Path(__file__).parents[1] / "notebooks").glob("*.ipynb")):
+        cells = json.loads(notebook.read_text(encoding="utf-8"))["cells"]
+        for number, cell in enumerate(cells):
+            code = "".join(line for line in cell["source"] if not line.lstrip().startswith("%"))
+            body = ast.parse(code).body if cell["cell_type"] == "code" else []
+            if not body or code.rstrip().endswith(";") or not isinstance(body[-1], ast.Expr):
+                continue
+            call = body[-1].value
+            name = getattr(getattr(call, "func", None), "id", None) or getattr(
+                getattr(call, "func", None), "attr", None)
+            if not isinstance(call, ast.Call) or name not in shows:
+                leaks.append(f"{notebook.name} cell {number}: {ast.unparse(call)[:60]}")
+    assert not leaks
+
+
+def test_jupyter_checkpoints_are_ignored():
+    from pathlib import Path
+
+    out = subprocess.run(["git", "check-ignore", "-q",
+                          "notebooks/.ipynb_checkpoints/01-camera-checkpoint.ipynb"],
+                         cwd=Path(__file__).parents[1])
+    assert out.returncode == 0
