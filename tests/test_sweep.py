@@ -7,10 +7,13 @@ import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import pytest
 
 from analysis.studies.sweep import load_sweep, read_table, run_sweep
+
+ROOT = Path(__file__).resolve().parents[1]
 
 SWEEP = """name = "t"
 seed = 5
@@ -104,6 +107,23 @@ def test_cli_local_run_and_usage_errors(tmp_path):
     out = subprocess.run([sys.executable, "-m", "analysis.cli", "sweep", str(path),
                           "--scheduler", "tcp://127.0.0.1:1"], capture_output=True, text=True)
     assert out.returncode == 2 and "--scheduler needs --executor dask" in out.stderr
+
+
+def test_an_over_large_scene_is_refused_before_any_work_as_table_refuses_it(tmp_path):
+    """Issue 36: the scene `samplab table` refuses had died in a sweep's worker (a
+    43-line RemoteTraceback of a MemoryError); now one line, exit 2, nothing written."""
+    scene = (ROOT / "raytrace" / "scenes" / "rect-defocus.toml").read_text()
+    (tmp_path / "big.toml").write_text(scene.replace("resolution = [48, 32]",
+                                                     "resolution = [1000000, 1000000]"))
+    path = tmp_path / "sweep.toml"
+    path.write_text('scenes = ["big.toml"]\nsamplers = ["uniform"]\nspp = [1]\noutput = "o.csv"\n')
+    for command in (["table", "--scene", "big.toml", "--samplers", "uniform", "--spp", "1"],
+                    ["sweep", "sweep.toml"]):
+        out = subprocess.run([sys.executable, "-m", "analysis.cli", *command],
+                             capture_output=True, text=True, cwd=tmp_path, timeout=120)
+        assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1, out.stderr
+        assert "needs about" in out.stderr and "GiB are available" in out.stderr, out.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["big.toml", "sweep.toml"]
 
 
 def test_an_interrupted_sweep_says_how_to_resume(tmp_path, monkeypatch, capsys):

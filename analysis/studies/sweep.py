@@ -197,6 +197,8 @@ def run_sweep(sweep, *, executor="local", scheduler=None, workers=None, resume=F
     from .._progress import progress_bar
 
     sweep = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
+    if executor == "local" or scheduler is None:          # workers on this machine
+        _check_sweep_memory(sweep, workers or os.cpu_count() or 1)
     parts = Path(str(sweep.output) + ".parts")
     parts.mkdir(parents=True, exist_ok=True)
     todo = [c for c in sweep.cases if not (resume and _part_path(parts, c.index).exists())]
@@ -215,6 +217,33 @@ def run_sweep(sweep, *, executor="local", scheduler=None, workers=None, resume=F
     finally:
         bar.close()
     return combine(sweep, parts)
+
+
+# images a scene case holds while it runs, besides the render's rays in flight: the
+# reference's image and bound, the render, its error
+CASE_IMAGES = 4
+
+
+def _check_sweep_memory(sweep, workers):
+    """ValueError before any work when a scene's cases will not fit, the check
+    `samplab table` makes first (``analysis.table._check_table_memory``): each of the
+    cases in flight holds its images and a render's rays (`raytrace.render_memory`).
+    An over-large scene had died in a worker, a 43-line RemoteTraceback of a MemoryError."""
+    import raytrace
+    from samplers import check_memory
+
+    base = sweep.output.parent
+    cases = [c for c in sweep.cases if c.kind == "scene"]
+    for target in dict.fromkeys(c.target for c in cases):
+        scene = raytrace.load_scene(target if not target.endswith(".toml") else base / target)
+        mine = [c for c in cases if c.target == target]
+        largest = max(c.spp for c in mine)
+        columns, rows = scene.camera.resolution
+        in_flight = min(workers, len(sweep.cases))
+        need = in_flight * (CASE_IMAGES * 8 * columns * rows + raytrace.render_memory(scene, largest))
+        check_memory(need, f"the sweep's scene {target!r} ({columns}x{rows}, spp up to {largest}, "
+                     f"{in_flight} case{'s' if in_flight > 1 else ''} at once)",
+                     "; lower its resolution, the spp or --workers")
 
 
 def _run_local(sweep, todo, parts, workers, bar, base):
