@@ -134,12 +134,21 @@ def _trial(job):
 
 
 def _sample_correlation(scene, sampler, spp, strategy, seed, pixels=256):
-    from raytrace import camera_samples
+    """The row's pixel_lens_corr (`metrics.pixel_lens_correlation`): of the samples the
+    case's first trial render traces (seeded by `case_seed` as `plan_table` seeds it) in
+    its first ``pixels`` pixels, row by row (`raytrace.render_samples`)."""
+    from raytrace import render_samples
 
     from .metrics import pixel_lens_correlation
 
-    gen = np.random.default_rng(case_seed(seed, sampler, spp, strategy, 10**6))
-    return pixel_lens_correlation(camera_samples(scene, sampler, spp, strategy, gen, pixels))
+    columns, rows = scene.camera.resolution
+    # the first pixels, not a spread: a numpy-drawn sampler draws a whole tile (at most
+    # one render chunk, 2**16 rays) for any pixel of it, and these share the fewest tiles
+    flat = np.arange(min(pixels, columns * rows))
+    samples = render_samples(scene, sampler, spp, strategy=strategy,
+                             rng=case_seed(seed, sampler, spp, strategy, 0),
+                             pixels=np.stack([flat % columns, flat // columns], axis=1))
+    return pixel_lens_correlation(samples)
 
 
 def _row(name, spp, strategy, images, seconds, reference, pixels, corr, rays, seed):

@@ -38,7 +38,12 @@ def camera_samples(scene, sampler, spp, strategy, gen, pixels, where=None, scree
     ``sampler`` is a `samplers.SamplerInfo` (`samplers.resolve`); ``pixels`` is the
     number of pixels; a screen sampler also takes ``where``, their flat indices
     (default: the first ``pixels``), and ``screen_seed``, the image's one seed, and
-    draws every dimension at once (strategy 'joint')."""
+    draws every dimension at once (strategy 'joint').
+
+    This is the low-level draw from ``gen``, the distribution a render's samples have,
+    not the samples a render traces: `render` draws most samplers from Philox streams
+    of its key and the others from a generator per tile (`raytrace.streams`). For
+    exactly a render's samples use `raytrace.render_samples`."""
     sampler = resolve(sampler)
     groups = sample_groups(scene)
     if sampler.screen:

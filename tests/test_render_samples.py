@@ -183,3 +183,37 @@ def test_the_docstring_example_runs():
     for test in doctest.DocTestFinder().find(render_samples, "render_samples", globs={}):
         runner.run(test)
     assert runner.failures == 0 and runner.tries > 0
+
+
+def test_the_tables_pixel_lens_correlation_is_of_its_first_trials_samples():
+    """pixel_lens_corr comes from the samples the row's first trial traced: re-traced,
+    they give that render's pixels (all 24 of a 6 x 4 image, fewer than 256)."""
+    from analysis.metrics import pixel_lens_correlation
+    from analysis.table import plan_table, run_plan, table_rows
+
+    scene = tiny("lens")
+    plan = plan_table(scene, ["jittered"], [16], 2, seed=3, strategies=("identity",), workers=1)
+    results = run_plan(plan)
+    (row,) = table_rows(plan, results, raytrace.reference(scene))
+    first_seed = plan.jobs[0][4]
+    samples = render_samples(scene, "jittered", 16, strategy="identity", rng=first_seed)
+    means = retraced(scene, samples, np.arange(COLUMNS * ROWS), "jittered", 16, "identity")
+    # the table's renders may take either engine (run_plan prefers the compiled one)
+    assert np.max(np.abs(means - results[0][0].ravel())) <= 1e-12
+    assert row["pixel_lens_corr"] == pixel_lens_correlation(samples) > 0.5
+
+
+def test_the_explorers_pattern_is_the_centre_pixel_of_the_render_shown():
+    from analysis.explore import compute_side, scene_at
+    from analysis.table import case_seed
+
+    scene = scene_at("rect-defocus", 32)
+    side = compute_side(scene, "multijitter", 16, "shuffled", 4, 2)
+    columns, rows = scene.camera.resolution
+    centre = (columns // 2, rows // 2)
+    first_seed = case_seed(4, "multijitter", 16, "shuffled", 0)      # the row's first trial
+    samples = render_samples(scene, "multijitter", 16, rng=first_seed, pixels=[centre])
+    assert np.array_equal(side.pattern, samples[0, :, :2])
+    mean = retraced(scene, samples, np.array([centre[1] * columns + centre[0]]), "multijitter",
+                    16, "shuffled")
+    assert abs(mean[0] - side.render[centre[1], centre[0]]) <= 1e-12

@@ -3,7 +3,8 @@
 Every number is the library's own: the error-table row is `analysis.table.case_row`,
 the row `samplab table` prints for the same scene, sampler, spp, strategy, trials and
 seed; the render is that row's first trial, the error image its difference from the
-exact reference, the pattern one pixel's camera samples, the periodogram
+exact reference, the pattern the samples the render traces in its centre pixel
+(`raytrace.render_samples`), the periodogram
 `analysis.spectrum.mean_periodogram` of the sampler's patterns.
 """
 
@@ -58,7 +59,7 @@ class Side:
     row: dict                 # the error-table row (analysis.table.case_row)
     render: np.ndarray        # (rows, columns): the row's first trial
     error: np.ndarray         # render minus the exact reference
-    pattern: np.ndarray       # (spp, 2): one pixel's pixel samples
+    pattern: np.ndarray       # (spp, 2): the render's pixel samples in its centre pixel
     strata: object            # analysis.figures.strata.Strata the claims guarantee
     periodogram: np.ndarray   # (2K + 1, 2K + 1) mean periodogram of the sampler's patterns
 
@@ -71,15 +72,20 @@ def compute_side(scene, sampler, spp, strategy, seed, trials, *, cancelled=None)
 
     from ..figures.strata import guaranteed_strata
     from ..spectrum import mean_periodogram
-    from ..table import case_row
-    from raytrace import camera_samples
+    from ..table import case_row, case_seed
+    from raytrace import render_samples
 
     entry = samplers.resolve(sampler.strip() if isinstance(sampler, str) else sampler)
     strategy = "joint" if entry.screen else strategy
     reference = reference_of(scene)
     row, images = case_row(scene, entry.name, spp, strategy, trials, seed=seed,
                            reference=reference, cancelled=cancelled)
-    pattern = camera_samples(scene, entry, spp, strategy, np.random.default_rng(seed), 1)[0, :, :2]
+    # the samples the render shown (the row's first trial, seeded as case_row seeds it)
+    # traces in its centre pixel
+    columns, rows = scene.camera.resolution
+    pattern = render_samples(scene, entry.name, spp, strategy=strategy,
+                             rng=case_seed(seed, entry.name, spp, strategy, 0),
+                             pixels=[(columns // 2, rows // 2)])[0, :, :2]
     periodogram = mean_periodogram(entry, spp, PERIODOGRAM_PATTERNS, PERIODOGRAM_K, rng=seed,
                                    dim=max(2, entry.default_dim) if entry.dims is None
                                    else entry.dims[0])
