@@ -15,10 +15,23 @@ $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 
+# samplab before 2026-12-24 let numba cache its kernels inside site-packages; pip's
+# uninstall (and the switch between the two installs below) left those folders behind as
+# empty namespace packages that shadow the reinstalled samplab. Remove such leftovers (a
+# folder of the three names with no __init__.py) before either install.
+SITE_DEBRIS = site=$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])'); \
+	for name in samplers raytrace analysis; do \
+	  if [ -d "$$site/$$name" ] && [ ! -e "$$site/$$name/__init__.py" ]; then \
+	    rm -rf "$$site/$$name"; echo "make: removed $$site/$$name (kernel caches an old samplab left)"; \
+	  fi; \
+	done
+
 # the developers' install: editable, with the test extras, and Debian's chromium for the
 # explorer's browser test (`playwright install` cannot download a browser here)
 $(STAMP): $(BIN)/python pyproject.toml
+	@$(SITE_DEBRIS)
 	$(BIN)/python -m pip install --quiet -e '.[test,explore]'
+	@$(SITE_DEBRIS)
 	@$(MAKE) --no-print-directory chromium
 	rm -f $(DEMO_STAMP)
 	touch $(STAMP)
@@ -39,6 +52,7 @@ explore: $(BIN)/python
 # editable install's warning about the flat layout); where the developers' editable
 # install is already there, the demo runs on it
 $(DEMO_STAMP): $(BIN)/python pyproject.toml $(SOURCES)
+	@$(SITE_DEBRIS)
 	$(BIN)/python -m pip install --quiet .
 	rm -rf build samplab.egg-info
 	touch $(DEMO_STAMP)

@@ -132,3 +132,34 @@ def test_the_console_script_runs_from_another_folder(installed, tmp_path, args, 
     if args[0] == "figures":
         assert (tmp_path / "figs" / "gallery.png").stat().st_size > 0
         assert (tmp_path / "figs" / "index.md").is_file()
+
+
+def test_the_installed_kernels_cache_outside_site_packages_and_uninstall_leaves_nothing(dist, tmp_path):
+    """An installed samplab's compiled kernels cache in the user's folder
+    (``SAMPLAB_CACHE_DIR`` here), not inside site-packages: pip's uninstall removes only
+    what its RECORD lists, and caches left there once shadowed a reinstall (issue 36)."""
+    _, wheel = dist
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, capture_output=True)
+    python = venv / "bin" / "python"
+    subprocess.run([str(python), "-m", "pip", "install", "--no-deps", "--no-index", "--quiet",
+                    str(wheel)], check=True, capture_output=True)
+    purelib = Path(subprocess.run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+                                  capture_output=True, text=True, check=True).stdout.strip())
+    ours = {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}
+    (purelib / "samplab-test-dependencies.pth").write_text("\n".join(sorted(ours)) + "\n")
+    cache = tmp_path / "cache"
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
+    env.update(SAMPLAB_CACHE_DIR=str(cache), MPLBACKEND="Agg")
+    render = ("import raytrace; raytrace.render('checker-front', 'jittered', 4, rng=0, "
+              "engine='numba', workers=1)")
+    done = subprocess.run([str(python), "-c", render], cwd=tmp_path, env=env, capture_output=True,
+                          text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert list(cache.rglob("*.nbi")), "the kernels cached nowhere in SAMPLAB_CACHE_DIR"
+    left = [str(p) for name in PACKAGES for p in (purelib / name).rglob("*")
+            if p.suffix in (".nbi", ".nbc", ".stamp")]
+    assert left == []
+    subprocess.run([str(python), "-m", "pip", "uninstall", "--yes", "--quiet", "samplab"],
+                   check=True, capture_output=True)
+    assert [name for name in PACKAGES if (purelib / name).exists()] == []

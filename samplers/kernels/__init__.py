@@ -14,6 +14,8 @@ computes from the same draws:
 - `zsobol_points`, `dithered_points`: the screen samplers' patterns from the image's
   draws and the pixels' coordinates;
 - `cmj_point`: one point of `cmj` from its index and its pattern's index;
+- `cache_root`: the per-user folder of the kernels' disk caches (``$SAMPLAB_CACHE_DIR``
+  moves it), never inside the installed package;
 - `drop_stale_caches`: cached kernels dropped when a source they compile in changes.
 """
 
@@ -23,12 +25,12 @@ from ._base import (ONE_MINUS, available, coded_permutations, jit, multijitter_p
                     oa_points, owen_coordinate, philox4x32_words, pmj02_points, stratum_coordinate)
 from ._cmj import cmj_point, kensler_permute, kensler_randfloat
 from ._screen import dithered_points, zsobol_points
-from ._stale import drop_stale_caches
+from ._cache import cache_root, drop_stale_caches, install_locator
 
-# numba keys a kernel's cache by its own file; these compile in each other's (`_stale`)
+# numba keys a kernel's cache by its own file; these compile in each other's (`_cache`)
 drop_stale_caches(__file__, (), "samplers-kernels")
 
-__all__ = ["ONE_MINUS", "available", "cmj_point", "coded_permutations", "dithered_points",
-           "drop_stale_caches", "jit", "kensler_permute", "kensler_randfloat",
+__all__ = ["ONE_MINUS", "available", "cache_root", "cmj_point", "coded_permutations", "dithered_points",
+           "drop_stale_caches", "install_locator", "jit", "kensler_permute", "kensler_randfloat",
            "multijitter_points", "numba", "oa_points", "owen_coordinate", "philox4x32_words", "pmj02_points", "stratum_coordinate",
            "zsobol_points"]

@@ -11,6 +11,7 @@ except ImportError:                     # pragma: no cover - numba is a dependen
     numba = None
 
 from .._validate import ONE_MINUS
+from ._cache import install_locator
 
 
 def available() -> bool:
@@ -19,9 +20,9 @@ def available() -> bool:
 
 
 def jit(function=None, *, inline=False):
-    """numba.njit with samplab's options (cached on disk, no fast-math, numpy's error
-    model: x / 0 gives inf or nan as in the numpy path), or the function itself where
-    numba is absent.
+    """numba.njit with samplab's options (cached on disk in the per-user folder of
+    `samplers.kernels.cache_root`, no fast-math, numpy's error model: x / 0 gives inf or
+    nan as in the numpy path), or the function itself where numba is absent.
 
     ``inline=True`` inlines a scalar helper into its callers at numba's IR level.
     """
@@ -30,6 +31,7 @@ def jit(function=None, *, inline=False):
     if numba is None:
         return function
     options = {"inline": "always"} if inline else {}
+    install_locator()
     return numba.njit(cache=True, nogil=True, fastmath=False, error_model="numpy", **options)(function)
 
 
