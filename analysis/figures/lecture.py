@@ -84,19 +84,24 @@ def spectra(path, quick, workers=None):
 
 
 def nrooks_shuffle(path, quick, workers=None):
-    import samplers
+    from raytrace import render_samples
+    from raytrace.scene import variant as _scene
 
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 5), layout="constrained")
+    scene = _scene("rect-defocus")
+    columns = scene.camera.resolution[0]
+    first = [(i % columns, i // columns) for i in range(40)]
     for ax, pairing in zip(axes, ("identity", "shuffled")):
-        p = samplers.stratified_groups(16, (2, 2), sampler="nrooks", rng=1, batch=40,
-                                       pairing=pairing).reshape(-1, 4)
+        # the samples the renders trace, not another draw of their distribution
+        p = render_samples(scene, "nrooks", 16, strategy=pairing, rng=1,
+                           pixels=first).reshape(-1, 4)
         r = np.corrcoef(p[:, 0], p[:, 2])[0, 1]
         ax.scatter(p[:, 0], p[:, 2], s=4, c="k")
         ax.set(xlim=(0, 1), ylim=(0, 1), aspect="equal", xlabel="pixel x within the pixel",
                ylabel="lens u", title=f"{pairing} pairing: r = {r:.2f}")
-    fig.suptitle("N-rooks pixel and lens patterns (16 spp, 40 pixels): pairing index k with k "
-                 "puts every sample on the diagonal")
+    fig.suptitle("N-rooks pixel and lens samples of renders of rect-defocus (16 spp, their first "
+                 "40 pixels): pairing index k with k puts every sample on the diagonal")
     save(fig, path)
 
 
