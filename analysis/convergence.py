@@ -26,7 +26,7 @@ def sampler_for(spec: str, dim: int):
         groups = (2,) * (dim // 2) + ((1,) if dim % 2 else ())
         return lambda n, rng, batch: samplers.stratified_groups(n, groups, sampler=name,
                                                                 rng=rng, batch=batch)
-    fn = samplers.get(spec)
+    fn = samplers.info(spec)          # checked: a plugin's points are refused, not averaged
     return lambda n, rng, batch: fn(n, dim, rng=rng, batch=batch)
 
 

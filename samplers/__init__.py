@@ -7,8 +7,10 @@ forms) that consumers work from, given a name, a callable or one. A registered s
 the compiled routine that builds points from them; `samplers.kernels` holds the
 built-in ones), which compiled consumers use instead of its name. `check_int`,
 `check_batch` and `as_generator` are the validation every sampler applies, public for
-the other packages' boundaries. `philox4x32` (Philox4x32-10) is the counter-based
-generator a renderer draws its samples from as pure functions of their index.
+the other packages' boundaries; `check_points` the check of what a sampler returns,
+which calling a `SamplerInfo` applies to every sampler, a plugin's included.
+`philox4x32` (Philox4x32-10) is the counter-based generator a renderer draws its
+samples from as pure functions of their index.
 """
 
 from ._cmj import cmj, cmj_patterns
@@ -27,7 +29,7 @@ from ._qmc import first_primes, halton, halton_digits, sobol, sobol_directions, 
 from ._registry import SamplerInfo, get, info, names, register, resolve, unregister
 from . import _builtin  # noqa: F401  (registers the built-in samplers)
 from ._check_form import check_form
-from ._source import CompiledForm
+from ._source import CompiledForm, check_points
 from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
 from ._streams import bounded, key_words, philox4x32, word_uniforms
 from ._bluenoise import dithered, void_and_cluster
@@ -36,7 +38,7 @@ from ._validate import ONE_MINUS, as_generator, available_memory, check_batch, c
 
 __all__ = [
     "CompiledForm", "DISK_MAPS", "dithered", "void_and_cluster", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
-    "available_memory", "balanced_factors", "bounded", "check_batch", "check_form", "check_int", "check_memory", "cmj", "cmj_patterns", "concentric_map", "disk_map",
+    "available_memory", "balanced_factors", "bounded", "check_batch", "check_form", "check_int", "check_points", "check_memory", "cmj", "cmj_patterns", "concentric_map", "disk_map",
     "fair_integers", "get", "grid4d", "halton", "info", "jittered", "key_words", "modulo_counts",
     "multijitter", "naive_map", "fibonacci_index", "generating_vector", "kronecker",
     "kronecker_alpha", "kronecker_table", "lattice", "lattice_table", "shifted_points", "names", "nqueens", "nqueens_base", "nqueens_patterns",

@@ -80,7 +80,7 @@ def stratified_groups(n, groups, *, sampler="jittered", rng=None, pairing="shuff
     gen = as_generator(rng)
     count = batch or 1
     points = np.empty((count, n, sum(groups)))
-    draws = [lambda gen, count, n, dim, fn=entry.function: fn(n, dim, rng=gen, batch=count)
+    draws = [lambda gen, count, n, dim, fn=entry: fn(n, dim, rng=gen, batch=count)
              for entry in per_group]
     permuted = [entry.permuted for entry in per_group]
     offset = 0

@@ -3,6 +3,7 @@ and compiled form (`samplers._builtin` registers the built-in ones)."""
 
 from __future__ import annotations
 
+import operator
 import os
 import traceback
 from dataclasses import dataclass, field
@@ -127,8 +128,6 @@ class SamplerInfo:
 def _shape(args, keywords):
     """The shape a call ``(n, dim, batch=)`` must return: (n, dim) or (batch, n, dim),
     None where the call leaves a size to the function (an unstated dim)."""
-    import operator
-
     def size(value):
         try:
             return operator.index(value)

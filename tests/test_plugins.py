@@ -4,13 +4,16 @@ command that takes a sampler name."""
 
 import json
 import os
+import re
 import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 PLUGIN = '''"""A plugin sampler package, as a user would install it."""
 import numpy as np
+import pytest
 
 
 def shifted_grid(n, dim=2, *, rng=None, batch=None):
@@ -77,3 +80,193 @@ def test_a_missing_module_file_or_function_is_one_line_and_exit_2(tmp_path):
         out = _samplab(env, "audit", name)
         assert out.returncode == 2 and words in out.stderr, out.stderr
         assert len(out.stderr.strip().splitlines()) == 1
+
+
+# -- what a plugin returns is checked at the boundary (issue 36, item 2) --------------
+
+BROKEN = '''"""Broken samplers, one way each."""
+import numpy as np
+import pytest
+
+
+def _uniform(n, dim, rng, batch):
+    return np.random.default_rng(rng).random((batch or 1, n, dim))
+
+
+def _one(points, batch):
+    return points if batch is not None else points[0]
+
+
+def nan_points(n, dim=2, *, rng=None, batch=None):
+    points = _uniform(n, dim, rng, batch)
+    points[0, min(3, n - 1), dim - 1] = np.nan
+    return _one(points, batch)
+
+
+def doubled(n, dim=2, *, rng=None, batch=None):
+    return _one(2 * _uniform(n, dim, rng, batch), batch)
+
+
+def integers(n, dim=2, *, rng=None, batch=None):
+    return _one(np.zeros((batch or 1, n, dim), dtype=np.int64), batch)
+
+
+def one_more(n, dim=2, *, rng=None, batch=None):
+    return _one(_uniform(n + 1, dim, rng, batch), batch)
+
+
+def wrong_dim(n, dim=2, *, rng=None, batch=None):
+    return _one(_uniform(n, dim + 1, rng, batch), batch)
+
+
+def raising(n, dim=2, *, rng=None, batch=None):
+    return {}["missing"]
+'''
+# the refusal each broken sampler gets, wherever it is called from
+REFUSALS = {"nan_points": r"returned nan at (pattern \d+, )?point \d+, coordinate 1; a sampler "
+                          r"must return finite floats in \[0, 1\) of shape",
+            "doubled": r"returned 1\.\d+ at (pattern \d+, )?point \d+, coordinate \d",
+            "integers": r"returned int64 values; a sampler must return finite floats",
+            "one_more": r"returned an array of shape \((\d+, )?17, 2\); .* of shape \((\d+, )?16, 2\)",
+            "wrong_dim": r"returned an array of shape \((\d+, )?16, 3\); .* of shape \((\d+, )?16, 2\)",
+            "raising": r"failed at .*broken\.py, line %d: KeyError: 'missing'"
+                       % (BROKEN.splitlines().index('    return {}["missing"]') + 1)}
+
+
+def _broken(tmp_path):
+    path = tmp_path / "broken.py"
+    path.write_text(BROKEN)
+    return path
+
+
+def _one_line_refusal(capsys, argv, words):
+    """``samplab argv`` exits 2 with one line on stderr matching ``words``."""
+    from analysis.cli import main
+
+    capsys.readouterr()
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1, err
+    assert re.search(words, err), err
+    return err
+
+
+def test_a_plugin_returning_bad_points_is_refused_in_one_line_by_every_command(tmp_path, capsys):
+    path = _broken(tmp_path)
+    small = ["--resolution", "8x6", "--spp", "16", "--trials", "2"]
+    for function, words in REFUSALS.items():
+        name = f"{path}:{function}"
+        words = re.escape(f"sampler '{name}' ") + f"({words})"
+        commands = {
+            "table": ["table", "--scene", "rect-focus", "--samplers", name, *small,
+                      "--format", "json", "-o", str(tmp_path / "t.json")],
+            "render": ["render", "--scene", "rect-defocus", "--samplers", name, "--spp", "16",
+                       "--resolution", "8x6", "-o", str(tmp_path / "r.npy")],
+            "convergence (scene)": ["convergence", "--scene", "rect-focus", "--samplers", name,
+                                    *small, "-o", str(tmp_path / "c.png")],
+            "convergence (integrand)": ["convergence", "--integrand", "disk", "--samplers", name,
+                                        "-n", "16", "--trials", "2", "-o", str(tmp_path / "c.png")],
+            "samples": ["samples", name, "-n", "16"],
+        }
+        for command, argv in commands.items():
+            _one_line_refusal(capsys, argv, words)
+        assert not (tmp_path / "r.npy").exists() and not (tmp_path / "t.json").exists()
+
+
+def test_a_plugin_that_does_not_load_is_one_line_naming_file_and_line(tmp_path, capsys):
+    (tmp_path / "syntax.py").write_text("import numpy as np\n\n\ndef f(n, dim=2, *, rng=None, batch=None):\n"
+                                        "    return np.zeros((n, dim)\n")
+    (tmp_path / "boom.py").write_text("import numpy as np\nraise RuntimeError('no config file')\n")
+    cases = {"syntax.py": r"syntax\.py, line 5 \(SyntaxError: ", "boom.py": r"boom\.py, line 2 "
+             r"\(RuntimeError: no config file\)"}
+    for file, words in cases.items():
+        name = f"{tmp_path / file}:f"
+        words = re.escape(f"sampler '{name}': ") + r".* does not load at .*" + words
+        for argv in (["samples", name, "-n", "4"],
+                     ["render", "--scene", "rect-focus", "--samplers", name, "--spp", "4",
+                      "--resolution", "8x6", "-o", str(tmp_path / "r.npy")],
+                     ["table", "--scene", "rect-focus", "--samplers", name, "--spp", "4",
+                      "--trials", "2", "--resolution", "8x6"]):
+            _one_line_refusal(capsys, argv, words)
+
+
+def test_an_entry_point_that_does_not_load_names_its_file_and_line(tmp_path):
+    env = _install(tmp_path)
+    (tmp_path / "samplab_plugin_demo.py").write_text(PLUGIN + "\n1 / 0\n")
+    out = _samplab(env, "samples", "plugin-grid", "-n", "4")
+    assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1, out.stderr
+    assert ("sampler 'plugin-grid': its entry point 'samplab_plugin_demo:shifted_grid' does not "
+            "load at ") in out.stderr
+    assert "samplab_plugin_demo.py, line 14 (ZeroDivisionError: division by zero)" in out.stderr
+
+
+def test_the_library_refuses_a_plugins_bad_points_too(tmp_path):
+    import samplers
+    from raytrace import render
+
+    path = _broken(tmp_path)
+    for function, words in REFUSALS.items():
+        name = f"{path}:{function}"
+        entry = samplers.info(name)
+        for call in (lambda: entry(16, 2, rng=0), lambda: entry(16, 2, rng=0, batch=3),
+                     lambda: samplers.stratified_groups(16, (2, 2), sampler=name, rng=0),
+                     lambda: render(_tiny("rect-defocus"), name, 16, rng=0, engine="numpy")):
+            with pytest.raises(ValueError, match=re.escape(f"sampler '{name}' ") + words):
+                call()
+    # its own ValueError (a count it refuses) is its own words, and check_spp quotes it
+    def picky(n, dim=2, *, rng=None, batch=None):
+        if n != 4:
+            raise ValueError(f"n must be 4 for sampler 'picky', got {n}")
+        return np.full((batch or 1, n, dim), 0.5) if batch else np.full((n, dim), 0.5)
+
+    entry = samplers.register("test-picky", picky, sizes=lambda n: n == 4)
+    try:
+        with pytest.raises(ValueError, match="^n must be 4 for sampler 'picky', got 5$"):
+            entry(5, 2)
+        with pytest.raises(ValueError, match="spp=5 is not a sample count sampler 'test-picky' "
+                                             "takes: n must be 4"):
+            render(_tiny("rect-focus"), "test-picky", 5)
+    finally:
+        samplers.unregister("test-picky")
+
+    def flat(n, dim=2, *, rng=None, batch=None):
+        return np.full((n, 2), 0.5)
+
+    # a bare callable is named with where it comes from
+    with pytest.raises(ValueError, match=r"^sampler 'flat' \(test_plugins:.*flat\) returned an "
+                                         r"array of shape \(4, 2\); .* of shape \(4, 3\)$"):
+        samplers.resolve(flat)(4, 3)
+
+
+def test_the_built_in_samplers_pass_the_check_unchanged():
+    import samplers
+
+    for name in ("uniform", "jittered", "sobol-owen", "grid4d"):
+        entry = samplers.info(name)
+        got = entry(16, 5, rng=3, batch=4)
+        assert got.dtype == np.float64 and np.array_equal(got, entry.function(16, 5, rng=3, batch=4))
+    with pytest.raises(TypeError, match="n must be an integer"):      # its validation, as it was
+        samplers.info("jittered")(2.5)
+
+
+def test_check_points_names_the_first_bad_value():
+    from samplers import check_points
+
+    points = np.full((2, 4, 3), 0.5)
+    points[1, 2, 0], points[1, 3, 2] = np.inf, -0.25
+    with pytest.raises(ValueError, match=r"^f gave inf at pattern 1, point 2, coordinate 0; a "
+                                         r"sampler must return finite floats in \[0, 1\) of shape "
+                                         r"\(2, 4, 3\)$"):
+        check_points(points, (2, 4, 3), "f gave")
+    assert check_points(np.float32([[0.5, -0.0]]), (1, None), "f").dtype == np.float64
+    with pytest.raises(ValueError, match=r"f a str that is no array|f <U1 values"):
+        check_points("x", (1, 2), "f")
+
+
+def _tiny(name, resolution=(12, 8)):
+    import dataclasses
+
+    from raytrace import load_scene
+
+    scene = load_scene(name)
+    return dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=resolution))

@@ -67,7 +67,7 @@ def run_periodogram(args):
     root = np.random.SeedSequence(args.seed)
     pattern_seed, mean_seed = root.spawn(2)
     mean_p = mean_periodogram(args.sampler, n, args.trials, k_max, rng=mean_seed, dims=dims, dim=dim)
-    pattern = info.function(n, dim, rng=pattern_seed)[:, list(dims)]
+    pattern = info(n, dim, rng=pattern_seed)[:, list(dims)]
     strata = guaranteed_strata(args.sampler, n, dims, dim)
     periodogram_figure(pattern, mean_p, f"{args.sampler}, n = {n}, {args.trials} trials, dims "
                        f"{dims[0]},{dims[1]}: {strata.claim or 'no strata'} claimed",
@@ -103,7 +103,7 @@ def run_discrepancy(args):
     results = []
     for name, info, dim, seed in zip(chosen, infos, dims, np.random.SeedSequence(args.seed).spawn(len(chosen))):
         # one sampler alone keeps the seed it always had, so its numbers do not move
-        patterns = info.function(args.n, dim, rng=args.seed if len(chosen) == 1 else seed, batch=trials)
+        patterns = info(args.n, dim, rng=args.seed if len(chosen) == 1 else seed, batch=trials)
         table = [discrepancies(p) for p in patterns]
         summary = {k: {"mean": float(np.mean([t[k] for t in table])),
                        "std": float(np.std([t[k] for t in table], ddof=1))} for k in table[0]}

@@ -53,7 +53,7 @@ def run_samples(args):
         raise ValueError(f"--seed must be a non-negative integer, got {args.seed}")
     dim = info.default_dim if args.dim is None else args.dim
     check_points_memory(args.n, dim, kind="binary" if args.format == "npy" else "text")
-    points = info.function(args.n, dim, rng=args.seed)
+    points = info(args.n, dim, rng=args.seed)
     if args.format == "npy":
         with atomic_open(args.output, "wb") as handle:
             np.save(handle, points)

@@ -71,7 +71,7 @@ def integrand_coverage(integrand, specs, n, per_interval, intervals, root, bar, 
     largest = max(per_interval)
     out = {}
     for spec in specs:
-        function = samplers.resolve(spec).function
+        function = samplers.resolve(spec)
         gen = np.random.default_rng(root.spawn(1)[0])
         pool = _errors(function(n, integrand.dim, rng=gen, batch=intervals * largest),
                        integrand, gen)
@@ -122,7 +122,7 @@ def _check_cases(specs, integrand, n, scene, spp):
     from ..table import check_case
 
     for spec in specs:
-        function = samplers.resolve(spec).function
+        function = samplers.resolve(spec)
         if integrand is not None:
             try:
                 function(n, integrand.dim, rng=0, batch=1)
