@@ -10,6 +10,7 @@ import numpy as np
 
 from samplers import as_generator, check_int, check_memory, resolve
 
+from ._cancel import stop_check
 from ._compiled import NUMBA_MIN_RAYS, choose_engine, kernel_tracer, kernels_loaded, stream_plan
 from .camera import ThinLensCamera
 from .samples import camera_samples, check_screen_strategy, sample_groups
@@ -99,7 +100,8 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         A world replacing the scene's (for example a `MeshWorld`).
     chunk_rays : int, optional
         Rays per chunk; memory stays bounded for any resolution and spp (a chunk's
-        arrays take a few MB; at most ``workers`` chunks are alive at once).
+        arrays take a few MB; at most ``workers`` chunks are alive at once). Inside a
+        `raytrace.cancellable` block, the render asks before each chunk whether to stop.
     workers : int, optional
         Threads rendering chunks (default: the machine's cores).
     engine : {'auto', 'numpy', 'numba'}, optional
@@ -163,8 +165,11 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         tiles = np.unique(wanted // tile)
         per_chunk = max(1, chunk_rays // (spp * tile))
         jobs = [tiles[i:i + per_chunk] for i in range(0, len(tiles), per_chunk)]
+    stop = stop_check()              # a caller's `cancellable` block, asked every chunk
 
     def render_chunk(job):
+        if stop is not None:
+            stop()
         if plan is not None:
             pixels = job
             if kernel is not None:
@@ -263,9 +268,13 @@ def render_samples(scene, sampler="jittered", spp=16, *, strategy="shuffled", rn
     check_memory(8 * dim * spp * len(wanted) + RAY_BYTES * max(CHUNK_RAYS, spp),
                  f"the samples of {len(wanted)} pixels at spp = {spp}", "; ask for fewer pixels")
     draws = _render_draws(scene, sampler, spp, strategy, rng)
-    if draws.plan is not None:
-        return _streamed_samples(draws, wanted, spp)
     out = np.empty((len(wanted), spp, dim))
+    if draws.plan is not None:
+        # in render-sized chunks, so the streams' words are never held for all pixels
+        per_chunk = max(1, CHUNK_RAYS // spp)
+        for i in range(0, len(wanted), per_chunk):
+            out[i:i + per_chunk] = _streamed_samples(draws, wanted[i:i + per_chunk], spp)
+        return out
     tiles = wanted // tile_pixels(spp)
     for t in np.unique(tiles):
         in_tile, samples = _tile_samples(scene, sampler, spp, strategy, draws, t, columns * rows)
@@ -282,8 +291,9 @@ def _check_pixels(pixels, columns, rows):
     if pairs.size == 0:
         return np.zeros(0, dtype=np.intp)
     if pairs.dtype.kind not in "iu":
-        raise TypeError(f"pixels must be integer (column, row) pairs, got {pixels!r} "
-                        f"(dtype {pairs.dtype})")
+        first = pairs.reshape(-1)[:2].tolist()
+        raise TypeError(f"pixels must be integer (column, row) pairs, got dtype {pairs.dtype} "
+                        f"(first values {first})")
     if pairs.ndim != 2 or pairs.shape[1] != 2:
         raise ValueError(f"pixels must have shape (P, 2), (column, row) pairs, got shape "
                          f"{pairs.shape}; one pixel is [(column, row)]")

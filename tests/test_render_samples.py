@@ -119,6 +119,15 @@ def test_tiles_of_four_pixels(monkeypatch):
                           pairs=[(c, r) for r in range(ROWS) for c in range(COLUMNS)][::-1])
 
 
+def test_streamed_samples_are_drawn_in_chunks_of_pixels(monkeypatch):
+    """The streams' words are drawn a chunk of pixels at a time: same samples."""
+    scene = tiny("time")
+    whole = render_samples(scene, "pmj02", 16, rng=2)
+    monkeypatch.setattr(_render, "CHUNK_RAYS", 48)          # 3 pixels a chunk, 8 chunks
+    assert np.array_equal(render_samples(scene, "pmj02", 16, rng=2), whole)
+    assert check_case(scene, "pmj02", 16, "shuffled", rng=2)
+
+
 def test_a_mesh_world_traces_the_same_samples():
     """The render's ``world`` changes what is hit, not the samples."""
     scene = tiny("lens")
@@ -166,7 +175,7 @@ def test_bad_arguments_are_refused_naming_the_value():
         render_samples(scene, pixels=(1, 2))
     with pytest.raises(ValueError, match=r"got shape \(1, 3\)"):
         render_samples(scene, pixels=[(1, 2, 0)])
-    with pytest.raises(TypeError, match=r"integer \(column, row\) pairs.*dtype float64"):
+    with pytest.raises(TypeError, match=r"integer \(column, row\) pairs, got dtype float64 \(first values \[0.5, 1.0\]\)"):
         render_samples(scene, pixels=[(0.5, 1.0)])
     with pytest.raises(ValueError, match="strategy must be one of"):
         render_samples(scene, "jittered", 16, strategy="random")
