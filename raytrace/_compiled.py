@@ -6,11 +6,13 @@ pattern a group or one joint pattern, oa, oa-jittered, sobol and halton) is draw
 the kernel from the render's key (`raytrace.streams`). Any other sampler registered with a
 `samplers.CompiledForm` (a plugin's) is asked, tile by tile, for its draws (the very
 numbers its numpy function would take from the generator, in the same order, group
-by group as `samplers.stratified_groups` pads them) and the kernels rebuild its
-samples from them: per sample for the 'strata' and 'digits' layouts, through the form's
-own compiled ``build`` for any other. Both engines thus see identical samples. A sampler
-without a form (poisson, a bare callable) is drawn by numpy (`samples.camera_samples`)
-and only traced by the kernel. Nothing here knows a sampler by name."""
+by group as `samplers.stratified_groups` pads them) and the kernels trace what its own
+``build`` makes of them, checked once a tile (`samplers.check_points`): only a form
+whose draws are independent uniforms by its own word (``uniform_draws``: uniform,
+jittered, grid4d, sobol-owen) is streamed or rebuilt per sample by its layout's rule.
+Both engines thus see identical samples. A sampler without a form (poisson, a bare
+callable) is drawn by numpy (`samples.camera_samples`) and only traced by the kernel.
+Nothing here knows a sampler by name."""
 
 from __future__ import annotations
 
@@ -18,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from samplers import nqueens_base, oa_runs, padding_draws, pmj02_xors, sobol_directions
+from samplers import check_points, nqueens_base, oa_runs, padding_draws, pmj02_xors, sobol_directions
 
 from .samples import camera_samples, group_samplers, sample_groups
 from .streams import halton_tables
@@ -166,7 +168,14 @@ class StreamPlan:
 
 
 def _streamed(form):
-    return form.layout in ("strata", "digits") or form.stream is not None
+    # a plugin's 'strata' or 'digits' form is drawn from its own draws: putting Philox
+    # uniforms in their place rendered the built-in jittered (or sobol-owen) instead
+    return form.stream is not None or _per_sample(form, ("strata", "digits"))
+
+
+def _per_sample(form, layouts):
+    # a layout's rule may stand for build only in a form that vouches for its draws
+    return form.layout in layouts and form.uniform_draws
 
 
 def _digits_plan(forms, strategy, groups, spp, columns, has_lens, has_time):
@@ -314,6 +323,10 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
                                                 plan.base, table, plan.weights)
         return trace
     forms = compiled_forms(sampler, strategy, groups)
+
+    def built(points, count, dim):
+        return check_points(points, (count, spp, dim),
+                            f"the compiled form of sampler {sampler.where} built")
     if forms is not None and forms[0].layout == "screen":
         # the image's draws once, from its one seed, as every numpy chunk draws them
         dim, form = sum(groups), forms[0]
@@ -322,7 +335,8 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
 
         def trace(pixels, gen=None):
             where = np.stack([pixels % camera.columns, pixels // camera.columns], axis=1)
-            samples = form.build(draws, spp, dim, len(pixels), where, resolution)
+            samples = built(form.build(draws, spp, dim, len(pixels), where, resolution),
+                            len(pixels), dim)
             return _kernels.pixel_means(samples, pixels, *scene_args, time_index)
         return trace
     if forms is None:
@@ -333,7 +347,7 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
         return trace
     names = group_names(groups)
     has_lens, has_time = "lens" in names, names[-1] == "time"
-    if all(form.layout == "digits" for form in forms):
+    if all(_per_sample(form, ("digits",)) for form in forms):
         def trace(pixels, gen):
             if strategy == "joint":
                 drawn = [(forms[0].draw(gen, len(pixels), spp, sum(groups)), None)]
@@ -346,20 +360,22 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
         return trace
     if strategy == "joint":
         def trace(pixels, gen):
-            samples = forms[0].points(gen, len(pixels), spp, sum(groups))
+            samples = built(forms[0].points(gen, len(pixels), spp, sum(groups)), len(pixels),
+                            sum(groups))
             return _kernels.pixel_means(samples, pixels, *scene_args, time_index)
         return trace
-    # 'strata' groups are rebuilt per sample from their uniforms; any other group is
-    # built by its form and traced as plain coordinates (a grid of one cell)
-    grids = [form.grid(spp, dim) if form.layout == "strata" and form.grid is not None else None
-             for form, dim in zip(forms, groups)]
+    # the built-in 'strata' groups are rebuilt per sample from their uniforms; any other
+    # group is built by its form and traced as plain coordinates (a grid of one cell)
+    per_sample = [_per_sample(form, ("strata",)) for form in forms]
+    grids = [form.grid(spp, dim) if rule and form.grid is not None else None
+             for form, dim, rule in zip(forms, groups, per_sample)]
     tables = strata_tables(dict(zip(names, grids)), spp)
 
     def trace(pixels, gen):
         drawn = draw_groups(groups, forms, spp, strategy, gen, len(pixels))
         uniforms, orders = {}, {}
-        for name, dim, form, (draws, order) in zip(names, groups, forms, drawn):
-            uniforms[name] = draws if form.layout == "strata" else form.build(draws, spp, dim)
+        for name, dim, form, rule, (draws, order) in zip(names, groups, forms, per_sample, drawn):
+            uniforms[name] = draws if rule else built(form.build(draws, spp, dim), len(pixels), dim)
             orders[name] = order
         return _kernels.pixel_means_strata(
             (uniforms["pixel"], uniforms.get("lens"), uniforms.get("time")),

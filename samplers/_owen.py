@@ -109,7 +109,7 @@ def _owen_build(draws, n, dim):
     return np.minimum(points * (1.0 / 2.0**32), ONE_MINUS)
 
 
-SOBOL_OWEN_FORM = CompiledForm(_owen_draws, _owen_build, layout="digits")
+SOBOL_OWEN_FORM = CompiledForm(_owen_draws, _owen_build, layout="digits", uniform_draws=True)
 
 
 def scramble_seeds(gen, count, dim):

@@ -119,11 +119,11 @@ def _uniform_draws(gen, count, n, dim):
 
 
 UNIFORM_FORM = CompiledForm(_uniform_draws, lambda draws, n, dim: np.minimum(draws, ONE_MINUS),
-                            layout="strata", grid=None, permuted=False)
+                            layout="strata", grid=None, permuted=False, uniform_draws=True)
 JITTERED_FORM = CompiledForm(
     _uniform_draws,
     lambda draws, n, dim: np.minimum(_product_grid(draws.copy(), balanced_factors(n, dim)), ONE_MINUS),
-    layout="strata", grid=balanced_factors)
+    layout="strata", grid=balanced_factors, uniform_draws=True)
 
 
 def grid4d(n, dim=4, *, rng=None, batch=None):

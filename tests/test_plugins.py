@@ -270,3 +270,166 @@ def _tiny(name, resolution=(12, 8)):
 
     scene = load_scene(name)
     return dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=resolution))
+
+
+# -- a plugin's compiled form is drawn from its own draws (issue 36, item 3) ----------
+
+def _centres(draws, n, dim):
+    """(u + cell) / grid on jittered's grid: the 'strata' rule, true of this build."""
+    import samplers
+
+    grid = samplers.balanced_factors(n, dim)
+    cells = np.stack(np.unravel_index(np.arange(n), grid), axis=1)
+    return np.minimum((draws + cells) / np.asarray(grid, dtype=np.float64), samplers.ONE_MINUS)
+
+
+def cell_centres(n, dim=2, *, rng=None, batch=None):
+    """Every point at the centre of its jittered cell: no randomness at all."""
+    points = _centres(np.full((batch or 1, n, dim), 0.5), n, dim)
+    return points if batch is not None else points[0]
+
+
+def centres_drawing(n, dim=2, *, rng=None, batch=None):
+    """Cell centres too, but it takes (and ignores) jittered's uniforms."""
+    import samplers
+
+    samplers.as_generator(rng).random((batch or 1, n, dim))
+    return cell_centres(n, dim, batch=batch)
+
+
+def _owen():
+    import samplers
+
+    return samplers.info("sobol-owen").compiled
+
+
+def _fixed_seeds(gen, count, n, dim):
+    return _owen().draw(np.random.default_rng(0), 1, n, dim)[0], np.zeros((count, dim), np.uint32)
+
+
+def fixed_owen(n, dim=2, *, rng=None, batch=None):
+    """Sobol scrambled by seed 0 in every pattern: no randomness at all."""
+    points = _owen().build(_fixed_seeds(None, batch or 1, n, dim), n, dim)
+    return points if batch is not None else points[0]
+
+
+def fixed_owen_drawing(n, dim=2, *, rng=None, batch=None):
+    """The same, but it takes (and ignores) sobol-owen's seeds."""
+    _owen().draw(np.random.default_rng(rng), batch or 1, n, dim)
+    return fixed_owen(n, dim, batch=batch)
+
+
+def _forms():
+    """Deterministic plugins with a 'strata' or 'digits' form: true ones, whose build
+    is their layout's rule, and lying ones, whose build ignores the draws."""
+    import samplers
+
+    def uniforms(gen, count, n, dim):
+        return gen.random((count, n, dim))
+
+    def ignoring(draws, n, dim):
+        return _centres(np.full(draws.shape, 0.5), n, dim)
+
+    def seeds_ignored(draws, n, dim):
+        return _owen().build(_fixed_seeds(None, len(draws[1]), n, dim), n, dim)
+
+    strata = {"layout": "strata", "grid": samplers.balanced_factors}
+    return {
+        "test-centres": (cell_centres, samplers.CompiledForm(
+            lambda gen, count, n, dim: np.full((count, n, dim), 0.5), _centres, **strata)),
+        "test-centres-lying": (centres_drawing, samplers.CompiledForm(uniforms, ignoring, **strata)),
+        "test-owen-fixed": (fixed_owen, samplers.CompiledForm(_fixed_seeds, _owen().build,
+                                                              layout="digits")),
+        "test-owen-lying": (fixed_owen_drawing, samplers.CompiledForm(_owen().draw, seeds_ignored,
+                                                                      layout="digits")),
+    }
+
+
+@pytest.fixture
+def plugin_forms():
+    import samplers
+
+    forms = _forms()
+    for name, (function, form) in forms.items():
+        samplers.register(name, function, compiled=form)
+    yield forms
+    for name in forms:
+        samplers.unregister(name)
+
+
+@pytest.mark.parametrize("name, like", [("test-centres", "jittered"), ("test-centres-lying", "jittered"),
+                                        ("test-owen-fixed", "sobol-owen"),
+                                        ("test-owen-lying", "sobol-owen")])
+def test_a_plugins_form_is_rendered_from_its_own_draws(plugin_forms, name, like):
+    """Not from the renderer's Philox streams: a deterministic plugin renders one image
+    for every seed, on both engines, and not the built-in sampler its layout copies."""
+    from raytrace import render
+
+    scene = _tiny("checker-pinhole")                 # the pixel group alone: no padding draws
+    images = {(engine, seed): render(scene, name, 16, rng=seed, engine=engine)
+              for engine in ("numpy", "numba") for seed in (0, 1)}
+    for image in images.values():
+        assert np.array_equal(image, images["numpy", 0])
+    assert not np.allclose(images["numpy", 0], render(scene, like, 16, rng=0, engine="numpy"))
+    # and the sampler's own points are what both engines traced
+    assert np.array_equal(images["numpy", 0], render(scene, plugin_forms[name][0], 16, rng=5))
+
+
+def test_check_form_refuses_a_build_that_is_not_its_layouts_rule(plugin_forms):
+    import samplers
+
+    samplers.check_form("test-centres")
+    samplers.check_form("test-owen-fixed")
+    with pytest.raises(ValueError, match=r"the form of 'test-centres-lying' says layout 'strata', "
+                                         r"but its build is not \(u \+ cell\) / grid of its "
+                                         r"uniforms: \d+ of \d+ values differ \(n=1, dim=1, "):
+        samplers.check_form("test-centres-lying")
+    with pytest.raises(ValueError, match=r"the form of 'test-owen-lying' says layout 'digits', "
+                                         r"but its build is not the Owen scramble of its digits"):
+        samplers.check_form("test-owen-lying")
+
+
+@pytest.mark.parametrize("scene", ["rect-defocus", "motion"])
+@pytest.mark.parametrize("source", ["jittered", "sobol-owen"])
+def test_both_engines_agree_on_a_plugins_strata_and_digits_forms(scene, source):
+    """A plugin with jittered's (or sobol-owen's) form, minus the built-in's leave to be
+    streamed: drawn by its generator on both engines, padded lens and time included."""
+    import dataclasses
+
+    import samplers
+    from raytrace import render
+
+    form = dataclasses.replace(samplers.info(source).compiled, uniform_draws=False)
+    samplers.register("test-own-draws", samplers.get(source), compiled=form)
+    try:
+        samplers.check_form("test-own-draws", counts=(4, 16), dims=(1, 2))
+        a = render(_tiny(scene), "test-own-draws", 16, rng=2, engine="numba")
+        b = render(_tiny(scene), "test-own-draws", 16, rng=2, engine="numpy")
+        assert np.max(np.abs(a - b)) <= 1e-12
+        # other numbers than the streams', the same distribution: not the built-in's image
+        assert not np.array_equal(b, render(_tiny(scene), source, 16, rng=2, engine="numpy"))
+    finally:
+        samplers.unregister("test-own-draws")
+
+
+def test_what_a_plugins_form_builds_is_checked_where_the_kernels_trace_it():
+    import samplers
+    from raytrace import render
+
+    def uniform(n, dim=2, *, rng=None, batch=None):
+        points = samplers.as_generator(rng).random((batch or 1, n, dim))
+        return points if batch is not None else points[0]
+
+    form = samplers.CompiledForm(lambda gen, count, n, dim: gen.random((count, n, dim)),
+                                 lambda draws, n, dim: 2 * draws)
+    samplers.register("test-form-doubled", uniform, compiled=form)
+    try:
+        render(_tiny("rect-focus"), "test-form-doubled", 4, rng=0, engine="numpy")   # its function
+        for strategy in ("shuffled", "joint"):
+            with pytest.raises(ValueError, match=r"^the compiled form of sampler 'test-form-doubled' "
+                                                 r"\(test_plugins:.*uniform\) built 1\.\d+ at "
+                                                 r"pattern \d+, point \d+, coordinate \d"):
+                render(_tiny("rect-focus"), "test-form-doubled", 4, rng=0, strategy=strategy,
+                       engine="numba")
+    finally:
+        samplers.unregister("test-form-doubled")
