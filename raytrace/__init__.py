@@ -6,6 +6,7 @@ pixel integrals where they exist.
 ``reference(scene) -> Reference(image, bound, exact)``.
 """
 
+from ._cancel import Cancelled, cancellable
 from .camera import ThinLensCamera
 from .exact import Reference, reference
 from .render import STRATEGIES, prefer_compiled, render, render_memory, render_samples
@@ -13,8 +14,8 @@ from .samples import camera_samples, sample_groups
 from .scene import Scene, builtin_scenes, load_scene, scene_from_dict
 from .worlds import MeshWorld, checkerboard_mesh, rectangles_mesh, shade
 
-__all__ = ["MeshWorld", "Reference", "STRATEGIES", "Scene", "ThinLensCamera", "builtin_scenes",
-           "camera_samples",
+__all__ = ["Cancelled", "MeshWorld", "Reference", "STRATEGIES", "Scene", "ThinLensCamera",
+           "builtin_scenes", "camera_samples", "cancellable",
            "checkerboard_mesh", "load_scene", "prefer_compiled", "rectangles_mesh", "reference", "render",
            "render_memory", "render_samples",
            "sample_groups", "scene_from_dict", "shade"]

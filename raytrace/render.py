@@ -165,11 +165,10 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         tiles = np.unique(wanted // tile)
         per_chunk = max(1, chunk_rays // (spp * tile))
         jobs = [tiles[i:i + per_chunk] for i in range(0, len(tiles), per_chunk)]
-    stop = stop_check()              # a caller's `cancellable` block, asked every chunk
+    stop = stop_check() or (lambda: None)          # a `cancellable` block, asked every chunk
 
     def render_chunk(job):
-        if stop is not None:
-            stop()
+        stop()
         if plan is not None:
             pixels = job
             if kernel is not None:
@@ -269,14 +268,17 @@ def render_samples(scene, sampler="jittered", spp=16, *, strategy="shuffled", rn
                  f"the samples of {len(wanted)} pixels at spp = {spp}", "; ask for fewer pixels")
     draws = _render_draws(scene, sampler, spp, strategy, rng)
     out = np.empty((len(wanted), spp, dim))
+    stop = stop_check() or (lambda: None)          # a `cancellable` block, asked every chunk
     if draws.plan is not None:
         # in render-sized chunks, so the streams' words are never held for all pixels
         per_chunk = max(1, CHUNK_RAYS // spp)
         for i in range(0, len(wanted), per_chunk):
+            stop()
             out[i:i + per_chunk] = _streamed_samples(draws, wanted[i:i + per_chunk], spp)
         return out
     tiles = wanted // tile_pixels(spp)
     for t in np.unique(tiles):
+        stop()
         in_tile, samples = _tile_samples(scene, sampler, spp, strategy, draws, t, columns * rows)
         mine = tiles == t
         out[mine] = samples[wanted[mine] - in_tile[0]]
