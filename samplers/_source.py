@@ -149,8 +149,8 @@ def check_points(points, shape, what) -> np.ndarray:
     value with its index.
 
     ``shape`` is ``(n, dim)`` or ``(batch, n, dim)``, an entry None taking any size.
-    The check costs one reduction over the array (70 us for 4096 x 16 x 5 points,
-    against 3.4 ms for jittered to make them).
+    The check costs one reduction over the array (about 0.05 ms for 4096 x 16 x 5
+    points, against 1.7 ms for jittered to make them; 2 shared cores, 2026-12-24).
 
     Examples
     --------

@@ -433,3 +433,23 @@ def test_what_a_plugins_form_builds_is_checked_where_the_kernels_trace_it():
                        engine="numba")
     finally:
         samplers.unregister("test-form-doubled")
+
+
+def test_the_tutorials_refusal_is_what_samplab_prints(tmp_path, capsys, monkeypatch):
+    """docs/tutorial.md shows a plugin's bad points refused: its file, run as shown."""
+    import shlex
+    from pathlib import Path
+
+    from analysis.cli import main
+
+    text = (Path(__file__).resolve().parents[1] / "docs" / "tutorial.md").read_text()
+    plugin = next(code for code in re.findall(r"```python\n(.*?)```", text, re.S)
+                  if "def diagonal" in code)
+    (tmp_path / "my_sampler.py").write_text(plugin)
+    monkeypatch.chdir(tmp_path)
+    shown = re.findall(r"^\$ samplab (.*)\n(samplab: error: .*)$", text, re.M)
+    assert len(shown) == 2
+    for command, refusal in shown:
+        capsys.readouterr()
+        assert main(shlex.split(command)) == 2
+        assert capsys.readouterr().err.strip() == refusal
