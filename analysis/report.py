@@ -10,7 +10,8 @@ from ._io import dumps
 ROW_KEYS = ["sampler", "spp", "strategy", "rmse", "rmse_se", "mae", "max_abs", "bias", "bias_se",
             "variance", "error_autocorr", "pixel_lens_corr", "seconds", "rays_per_pixel", "rays_per_s",
             "efficiency", "t_coverage", "bootstrap_t_coverage", "constant_pixels",
-            "constant_missed", "reference_exact", "reference_bound", "trials"]
+            "constant_missed", "reference_exact", "reference_bound", "trials", "engine",
+            "fixed_seconds", "timed_renders"]
 
 
 def _clean(value):
@@ -42,6 +43,16 @@ def _cover(value):
     return "-" if value is None else f"{value:.3f}"
 
 
+def timing_sentence(result) -> str:
+    """How the table's times were taken, its engine named (a result from before the
+    timing record says only what it timed)."""
+    timing = result.get("timing")
+    if timing is None:
+        return "times are per render, sample generation included."
+    return (f"times are per render, sample generation included, on {timing['description']} "
+            "(docs/metrics.md).")
+
+
 def to_markdown(result) -> str:
     ref = result["reference"]
     args = result["arguments"]
@@ -57,7 +68,7 @@ def to_markdown(result) -> str:
         exact = (f"bounded ({where}{mean}worst pixel {ref['bound']:.2g}{level}; "
                  f"{ref['method']})")
     lines = [f"Scene {result['scene']}: reference {exact}; {args['trials']} trials, seed "
-             f"{args['seed']}; times are per render, sample generation included.", "",
+             f"{args['seed']}; {timing_sentence(result)}", "",
              "| sampler | spp | strategy | RMSE | ± SE | x uniform | MAE | max err | bias | ± SE "
              "| variance | err autocorr | pixel-lens r | rays/pixel | ms/render | Mrays/s | efficiency "
              "| t cover | boot-t cover | 0-width miss |",

@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 import platform
 import statistics
-import time
 import zlib
 import os
 from dataclasses import dataclass
@@ -70,9 +69,6 @@ def applicable_samplers(scene, spps, strategy, left_out=None):
     return names
 
 
-_WARM = set()          # the cases (scene, sampler, spp, strategy) this process has warmed up
-
-
 def _check_table_memory(scene, cases, trials, workers):
     """ValueError before any work when the renders in flight and the kept images will not
     fit (a table at 10**8 spp died after 78 s in a worker the kernel had killed)."""
@@ -89,48 +85,23 @@ def _check_table_memory(scene, cases, trials, workers):
                  f"{workers} workers)", "; lower --spp, --trials or --workers")
 
 
-SHORT_RENDER_S, SHORT_REPEATS = 0.01, 5
 # a row's bootstrap-t coverage from at most this many random pixels (binomial SE <= 0.008;
 # 999 resamples a pixel cost 1.6 s a row at 256 x 256 against the t interval's 7 ms)
 BOOTSTRAP_PIXELS = 4096
 
 
 def _trial(job):
-    """One render of one case, timed with its sample generation (runs in a worker).
+    """One trial of one case on the table's engine, timed with its sample generation
+    (runs in a worker): (image, seconds, rays per pixel, fixed seconds, renders timed),
+    as `analysis.timing` times every render samplab reports."""
+    from .timing import time_adaptive, time_render
 
-    Returns the image, the seconds, and the rays traced per pixel. The first render of a
-    case in a process is preceded by an untimed one of a single pixel, so one-time costs
-    (imports, caches such as the N-queens base search) stay out of the clock; a render
-    under 10 ms is repeated (same seed, same image) and timed as the median of up to five.
-    """
-    import dataclasses
-
-    import raytrace
-    from raytrace.adaptive import four_corners, variance_adaptive
-
-    scene, sampler, spp, strategy, seed = job
-    key = (scene.name, scene.source, sampler, spp, strategy)
-    if key not in _WARM and sampler not in ("four-corners", "variance-adaptive"):
-        one = dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=(1, 1)))
-        raytrace.render(one, sampler, spp, strategy=strategy, rng=0, workers=1)
-        _WARM.add(key)
-    start = time.perf_counter()
-    if sampler == "four-corners":
-        result = four_corners(scene, spp)
-    elif sampler == "variance-adaptive":
-        result = variance_adaptive(scene, spp, rng=seed)
-    else:
-        image = raytrace.render(scene, sampler, spp, strategy=strategy, rng=seed, workers=1)
-        times = [time.perf_counter() - start]
-        # a render of a few ms is timer and cache noise (1 spp came out slower than 4):
-        # the same render again until 10 ms are timed, the median of up to five timings
-        while len(times) < SHORT_REPEATS and sum(times) < SHORT_RENDER_S:
-            start = time.perf_counter()
-            raytrace.render(scene, sampler, spp, strategy=strategy, rng=seed, workers=1)
-            times.append(time.perf_counter() - start)
-        return image, statistics.median(times), float(spp)
-    pixels = result.image.size
-    return result.image, time.perf_counter() - start, result.rays / pixels
+    scene, sampler, spp, strategy, seed, engine = job
+    if strategy == "adaptive":
+        image, seconds, count, rays = time_adaptive(scene, sampler, spp, seed)
+        return image, seconds, rays, math.nan, count
+    image, seconds, count, fixed = time_render(scene, sampler, spp, strategy, seed, engine)
+    return image, seconds, float(spp), fixed, count
 
 
 def _sample_correlation(scene, sampler, spp, strategy, seed, pixels=256):
@@ -151,7 +122,7 @@ def _sample_correlation(scene, sampler, spp, strategy, seed, pixels=256):
     return pixel_lens_correlation(samples)
 
 
-def _row(name, spp, strategy, images, seconds, reference, pixels, corr, rays, seed):
+def _row(name, spp, strategy, images, timed, reference, pixels, corr, rays, seed, engine):
     from .intervals import interval_coverage
     from .metrics import error_metrics
 
@@ -160,6 +131,7 @@ def _row(name, spp, strategy, images, seconds, reference, pixels, corr, rays, se
     # interval holds the exact value (bootstrap resamples seeded apart from the renders)
     cover = interval_coverage(images, reference.image, bootstrap_columns=BOOTSTRAP_PIXELS,
                               rng=case_seed(seed, name, spp, strategy, 10**6 + 1))
+    seconds, fixed, counts = zip(*timed)
     median = statistics.median(seconds)
     row = {"sampler": name, "spp": spp, "strategy": strategy, **m,
            "pixel_lens_corr": corr, "seconds": median, "rays_per_pixel": rays,
@@ -168,7 +140,9 @@ def _row(name, spp, strategy, images, seconds, reference, pixels, corr, rays, se
            "t_coverage": cover["t"], "bootstrap_t_coverage": cover["bootstrap-t"],
            "constant_pixels": cover["constant"], "constant_missed": cover["constant_missed"],
            "reference_exact": reference.exact, "reference_bound": reference.max_bound,
-           "trials": len(images)}
+           "trials": len(images), "engine": engine,
+           # what a one-pixel render of the case takes: a row near it times setup, not pixels
+           "fixed_seconds": statistics.median(fixed), "timed_renders": int(sum(counts))}
     return row
 
 
@@ -176,7 +150,8 @@ def _row(name, spp, strategy, images, seconds, reference, pixels, corr, rays, se
 class TablePlan:
     """What an error table will run, checked before any work (`plan_table`): the scene,
     its cases (sampler, spp, strategy), ``trials`` per case and the jobs (one render
-    each, seeded by `case_seed`), the workers and the samplers left out and why."""
+    each, seeded by `case_seed`), the workers, the samplers left out and why, and the
+    one engine every render runs on (`analysis.timing.table_engine`)."""
     scene: object
     names: list
     spps: list
@@ -189,16 +164,23 @@ class TablePlan:
     workers: int
     left_out: list
     jobs: list
+    engine: str
 
 
 def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFAULT_TRIALS, *,
-               seed=0, strategies=("shuffled",), workers=None, adaptive=(), budget=None):
+               seed=0, strategies=("shuffled",), workers=None, adaptive=(), budget=None,
+               engine="auto"):
     """The `TablePlan` of an error table (the arguments of `error_table`); every
-    ValueError of bad input is raised here, before any render."""
+    ValueError of bad input is raised here, before any render. With the engine
+    'numba', the compiled kernels are loaded on return."""
     import raytrace
     import samplers as samplers_pkg
     from samplers import check_int
 
+    from .timing import ENGINES, table_engine
+
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
     scene = raytrace.load_scene(scene)
     trials = check_int(trials, "trials", minimum=2)
     spps = [check_int(s, "spp") for s in spps]
@@ -233,25 +215,24 @@ def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFA
         cases.append((ADAPTIVE[kind], budget, "adaptive"))
     workers = (os.cpu_count() or 1) if workers is None else check_int(workers, "workers")
     _check_table_memory(scene, cases, trials, workers)
-    jobs = [(scene, name, spp, strategy, case_seed(seed, name, spp, strategy, t))
+    # one engine for every row, chosen (and its kernels loaded) before any work: 'auto'
+    # deciding per table from its rays timed small tables on numpy and big ones compiled
+    engine = table_engine(scene, engine, adaptive=bool(adaptive))
+    jobs = [(scene, name, spp, strategy, case_seed(seed, name, spp, strategy, t), engine)
             for name, spp, strategy in cases for t in range(trials)]
     return TablePlan(scene, names, spps, cases, trials, seed, tuple(strategies), budget,
-                     tuple(adaptive), workers, left_out, jobs)
+                     tuple(adaptive), workers, left_out, jobs, engine)
 
 
 def run_plan(plan, progress=None, *, cancelled=None):
-    """Every job of ``plan``: a list of (image, seconds, rays per pixel). ``cancelled``,
+    """Every job of ``plan``: a list of (image, seconds, rays per pixel, fixed seconds,
+    renders timed), each trial timed by `analysis.timing`. ``cancelled``,
     a callable, is asked between jobs (on one worker) and stops the run with
     `Cancelled` when it says True."""
-    import raytrace
-
     from ._pool import process_pool
     from ._progress import progress_bar
 
-    # the whole table's rays decide the engine, not one render's: loaded here, before the
-    # workers fork, the compiled kernels serve every render (2-4x numpy's rays per second)
-    columns, rows_ = plan.scene.camera.resolution
-    raytrace.prefer_compiled(columns * rows_ * sum(job[2] for job in plan.jobs))
+    # the engine's kernels were loaded by plan_table, so the forked workers share them
     bar = progress_bar(len(plan.jobs), progress, label=f"samplab table {plan.scene.name}")
     results = []
     try:
@@ -284,37 +265,39 @@ def table_rows(plan, results, reference, *, adaptive_blur=False):
     rows = []
     for index, (name, spp, strategy) in enumerate(plan.cases):
         chunk = results[index * trials:(index + 1) * trials]
-        images = np.stack([image for image, _, _ in chunk])
-        seconds = [s for _, s, _ in chunk]
-        rays = float(np.mean([r for _, _, r in chunk]))
+        images = np.stack([image for image, *_ in chunk])
+        timed = [(s, fixed, count) for _, s, _, fixed, count in chunk]
+        rays = float(np.mean([r for _, _, r, _, _ in chunk]))
         corr = math.nan if strategy == "adaptive" else _sample_correlation(scene, name, spp,
                                                                             strategy, plan.seed)
-        rows.append(_row(name, spp, strategy, images, seconds, reference, pixels, corr, rays,
-                         plan.seed))
+        rows.append(_row(name, spp, strategy, images, timed, reference, pixels, corr, rays,
+                         plan.seed, plan.engine))
         if adaptive_blur and strategy != "adaptive":
             variance = images.var(axis=0, ddof=1)
             blurred = np.stack([blur(image, variance) for image in images])
-            rows.append(_row(f"{name}+blur", spp, strategy, blurred, seconds, reference, pixels,
-                             corr, rays, plan.seed))
+            rows.append(_row(f"{name}+blur", spp, strategy, blurred, timed, reference, pixels,
+                             corr, rays, plan.seed, plan.engine))
     return rows
 
 
 def case_row(scene, sampler, spp, strategy="shuffled", trials=DEFAULT_TRIALS, *, seed=0,
-             reference=None, cancelled=None):
+             reference=None, cancelled=None, engine="auto"):
     """One row of the error table (the row `error_table` gives for this sampler, spp,
-    strategy, trials and seed), computed alone on one worker; returns (row, the trials'
-    images). ``reference`` spares recomputing the scene's reference."""
+    strategy, trials, seed and engine, timed the same way), computed alone on one worker;
+    returns (row, the trials' images). ``reference`` spares recomputing the scene's
+    reference."""
     import raytrace
 
-    plan = plan_table(scene, [sampler], [spp], trials, seed=seed, strategies=(strategy,), workers=1)
+    plan = plan_table(scene, [sampler], [spp], trials, seed=seed, strategies=(strategy,), workers=1,
+                      engine=engine)
     reference = raytrace.reference(plan.scene) if reference is None else reference
     results = run_plan(plan, False, cancelled=cancelled)
-    return table_rows(plan, results, reference)[0], np.stack([image for image, _, _ in results])
+    return table_rows(plan, results, reference)[0], np.stack([image for image, *_ in results])
 
 
 def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFAULT_TRIALS,
                 *, seed=0, strategies=("shuffled",), workers=None, adaptive_blur=False,
-                adaptive=(), budget=None, progress=None):
+                adaptive=(), budget=None, progress=None, engine="auto"):
     """Run every (sampler, spp, strategy) case ``trials`` times against the exact reference.
 
     Parameters
@@ -341,19 +324,35 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
         Ray budget of the adaptive rows (default: the first spp).
     progress : bool, optional
         Progress bar on stderr (default: only on a terminal).
+    engine : {'auto', 'numpy', 'numba'}
+        The one engine of every render (`analysis.timing.table_engine`): 'auto' is the
+        compiled kernels wherever the world is analytic and numba imports, numpy for a
+        table with adaptive rows.
 
     Returns
     -------
     dict
-        ``{"scene", "arguments", "versions", "reference": {...}, "rows": [...]}``.
+        ``{"scene", "arguments", "versions", "reference": {...}, "timing": {...},
+        "rows": [...]}``; ``timing`` names the engine and how the times were taken
+        (`analysis.timing.timing_record`), and each row its ``engine`` too.
+
+    Notes
+    -----
+    Times are per render, sample generation included, in steady state: the engine's
+    kernels are loaded and each case is rendered once (one pixel) off the clock, then
+    each trial's render is timed as the median of repeats until 10 ms are timed, and a
+    row's ``seconds`` is the median over its trials. ``fixed_seconds`` is a one-pixel
+    render of the case timed the same way: a row not much above it times a render's
+    setup rather than its pixels (`analysis.timing.overhead_dominated`).
     """
     import raytrace
     import scipy
 
     from . import __version__
+    from .timing import timing_record
 
     plan = plan_table(scene, samplers, spps, trials, seed=seed, strategies=strategies,
-                      workers=workers, adaptive=adaptive, budget=budget)
+                      workers=workers, adaptive=adaptive, budget=budget, engine=engine)
     scene, names, spps, trials, budget = plan.scene, plan.names, plan.spps, plan.trials, plan.budget
     reference = raytrace.reference(scene)
     results = run_plan(plan, progress)
@@ -364,7 +363,7 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
         "arguments": {"scene": scene.source or scene.name, "samplers": names, "spp": spps,
                       "trials": trials, "seed": seed, "strategies": list(strategies),
                       "adaptive_blur": adaptive_blur, "adaptive": list(adaptive),
-                      "budget": budget if adaptive else None},
+                      "budget": budget if adaptive else None, "engine": engine},
         "versions": {"samplab": __version__, "numpy": np.__version__, "scipy": scipy.__version__,
                      "python": platform.python_version()},
         "reference": {"exact": reference.exact, "bound": reference.max_bound,
@@ -373,6 +372,7 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
                       "pixels": int(reference.bound.size),
                       "bound_kind": reference.bound_kind, "confidence": reference.confidence,
                       "method": reference.method},
+        "timing": timing_record(plan.engine),
         "rows": rows,
         "left_out": left_out,
     }

@@ -138,6 +138,12 @@ def test_points_at_one_are_refused_in_npy_naming_the_realisation(tmp_path):
     (["table", "--scene", "checker-front", "--strategy", "joint,joint"], ["names joint twice"]),
     (["convergence", "--scene", "checker-front", "--samplers", "jittered+pad", "-o", "{tmp}/c.png"],
      ["+pad is for integrands", "'jittered'"]),
+    # issue 36: a resolution too big was a numpy MemoryError traceback, or named --spp only
+    (["error-spectrum", "--resolution", "100000x100000"], ["--resolution 100000x100000", "GiB"]),
+    (["coverage", "--resolution", "100000x100000", "-o", "{tmp}/c.png"], ["--resolution 100000x100000"]),
+    (["convergence", "--resolution", "100000x100000", "-o", "{tmp}/c.png"], ["--resolution 100000x100000"]),
+    (["variance", "--resolution", "100000x100000", "-o", "{tmp}/v.png"], ["--resolution 100000x100000"]),
+    (["table", "--resolution", "10000x10000"], ["lower --resolution (now 10000x10000)"]),
 ])
 def test_sizes_and_contradictions_are_refused_before_work(tmp_path, args, words):
     args = [a.format(tmp=tmp_path) for a in args]

@@ -63,6 +63,21 @@ def test_a_bad_output_is_refused_before_any_work(tmp_path, monkeypatch):
     assert main(["table", "--scene", "checker-front", "-o", str(tmp_path)]) == 2
 
 
+def test_a_table_too_big_is_refused_before_its_cases_are_checked(monkeypatch):
+    """Issue 36: at 10**8 spp each sampler's case check drew a pixel's 10**8 samples first
+    (3-11 s, minutes when memory is short), then the memory check refused the table."""
+    import analysis.table
+    from analysis.cli import main
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("a case was checked before the table's memory")
+
+    monkeypatch.setattr(analysis.table, "check_case", no_work)
+    for samplers in ("all", "uniform,jittered"):
+        assert main(["table", "--scene", "checker-front", "--spp", "100000000",
+                     "--samplers", samplers]) == 2
+
+
 def test_figures_only_keeps_the_other_rows_of_the_index(tmp_path):
     """`figures --only X` rewrote index.md with X alone."""
     from analysis.figures import make_figures

@@ -29,17 +29,19 @@ def _table_json(scene, width, sampler, spp, trials, seed, strategy="shuffled"):
 
 def test_a_side_is_the_rows_samplab_table_prints():
     from analysis.explore import compute_side, row_cells, scene_at, what_changed
+    from analysis.timing import TIMED_KEYS as timed
 
     scene = scene_at("rect-defocus", 32)
     a = compute_side(scene, "uniform", 4, "shuffled", 3, 4)
     b = compute_side(scene, "multijitter", 4, "shuffled", 3, 4)
     expected = _table_json("rect-defocus", 32, "multijitter", 4, 4, 3)
-    timed = {"seconds", "rays_per_s", "efficiency"}
     for key, value in expected.items():               # the json keeps every printed column
         if key not in timed:
             assert b.row[key] == value or (value != value and b.row[key] != b.row[key]), key
     cells = row_cells(b.row, a.row)
     assert cells[3] == f"{expected['rmse']:.5f}" and cells[5] == f"{b.row['rmse'] / a.row['rmse']:.2f}"
+    # timed as `samplab table` times it, on the engine the table names (issue 36)
+    assert cells[-1] == b.row["engine"] == expected["engine"]
     # the error image is the render minus the reference; the pattern one pixel's samples
     assert b.error.shape == b.render.shape == scene.camera.resolution[::-1]
     assert b.pattern.shape == (4, 2) and np.all((b.pattern >= 0) & (b.pattern < 1))

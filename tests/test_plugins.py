@@ -453,3 +453,12 @@ def test_the_tutorials_refusal_is_what_samplab_prints(tmp_path, capsys, monkeypa
         capsys.readouterr()
         assert main(shlex.split(command)) == 2
         assert capsys.readouterr().err.strip() == refusal
+
+
+def test_the_audit_still_reports_a_plugin_outside_the_cube(tmp_path):
+    """The audit calls the function itself and says what it finds; its RMSE slopes,
+    which go through the checked call, are left out rather than refused."""
+    from analysis.audit import audit_sampler
+
+    report = audit_sampler(f"{_broken(tmp_path)}:doubled", 16, replicates=8)
+    assert report["in_unit_cube"] is False

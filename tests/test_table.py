@@ -236,10 +236,12 @@ def test_one_row_alone_is_the_tables_row():
                         progress=False)
     row, images = case_row("checker-tilted", "uniform", 4, "shuffled", 3, seed=5)
     expected = next(r for r in table["rows"] if r["sampler"] == "uniform")
-    timed = {"seconds", "rays_per_s", "efficiency"}
+    from analysis.timing import TIMED_KEYS
+
     assert images.shape[0] == 3
-    assert {k: v for k, v in row.items() if k not in timed} == \
-        {k: v for k, v in expected.items() if k not in timed}
+    assert row.keys() == expected.keys()
+    for key in row.keys() - set(TIMED_KEYS):    # NaN (no lens) equal to NaN
+        assert row[key] == expected[key] or (row[key] != row[key] and expected[key] != expected[key]), key
 
 
 def test_a_cancelled_run_stops_between_trials():
@@ -257,3 +259,138 @@ def test_a_cancelled_run_stops_between_trials():
         run_plan(plan, False, cancelled=cancelled)
     assert len(asked) == 3                    # two trials ran, the third was refused
     assert len(run_plan(plan, False, cancelled=lambda: False)) == 5
+
+
+# --- one engine, named, and one way of timing (issue 36, item 4) ---------------------------
+# Before, 'auto' chose the engine from the table's total rays and never said which: the
+# same case (checker-tilted, uniform, 16 spp) read 0.28 ms a render in `make demo`
+# (compiled) and 14 ms in `samplab table --samplers uniform` (numpy). These tests check
+# structure (which engine traced, what the output names, how often a render is timed),
+# never a time.
+
+def _engines_used(monkeypatch):
+    """The engine of every render from now on, as the renderer chose it."""
+    import sys
+
+    import raytrace  # noqa: F401  (the module raytrace.render, not the function)
+
+    module = sys.modules["raytrace.render"]
+    used, choose = [], module.choose_engine
+
+    def spy(engine, world, rays):
+        used.append(choose(engine, world, rays))
+        return used[-1]
+    monkeypatch.setattr(module, "choose_engine", spy)
+    return used
+
+
+def test_every_row_is_on_one_engine_named_in_markdown_csv_and_json():
+    result = error_table("checker-front", ["uniform", "jittered"], [1, 4], 2, seed=0, workers=1,
+                         progress=False)
+    engine = result["timing"]["engine"]
+    assert engine in ("numpy", "numba")
+    assert {row["engine"] for row in result["rows"]} == {engine}
+    header = to_markdown(result).splitlines()[0]
+    assert f"on engine {engine} (" in header and "steady state" in header
+    data = json.loads(to_json(result))
+    assert data["timing"]["engine"] == engine and data["arguments"]["engine"] == "auto"
+    assert {row["engine"] for row in data["rows"]} == {engine}
+    lines = to_csv(result).splitlines()
+    column = lines[0].split(",").index("engine")
+    assert {line.split(",")[column] for line in lines[1:]} == {engine}
+    for row in result["rows"]:              # timed the documented way: repeats, a fixed cost
+        assert row["timed_renders"] >= row["trials"] and row["fixed_seconds"] > 0
+
+
+def test_a_small_and_a_large_table_use_the_same_engine_under_auto():
+    """In a fresh process (no kernels loaded), 3072 rays then 3.1 M: the old 'auto'
+    traced the first on numpy and the second compiled."""
+    script = """
+import json, sys
+import raytrace
+from analysis.table import error_table
+module = sys.modules["raytrace.render"]
+used, choose = [], module.choose_engine
+module.choose_engine = lambda engine, world, rays: used.append(choose(engine, world, rays)) or used[-1]
+engines = []
+for spp, trials in ((1, 2), (256, 8)):
+    used.clear()
+    result = error_table("checker-front", ["uniform"], [spp], trials, workers=1, progress=False)
+    engines.append([sorted(set(used)), result.get("timing", {}).get("engine")])
+print(json.dumps(engines))
+"""
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    (small, small_named), (large, large_named) = json.loads(out.stdout)
+    assert small == large and len(small) == 1, (small, large)
+    assert small_named == large_named == small[0]
+    from samplers.kernels import available
+    assert small[0] == ("numba" if available() else "numpy")
+
+
+@pytest.mark.parametrize("engine", ["numpy", "numba"])
+def test_an_explicit_engine_is_honoured_by_table_and_row(monkeypatch, engine):
+    from analysis.table import case_row
+    from samplers.kernels import available
+
+    if engine == "numba" and not available():
+        pytest.skip("numba is not importable here")
+    used = _engines_used(monkeypatch)
+    result = error_table("checker-tilted", ["uniform"], [16], 2, workers=1, progress=False,
+                         engine=engine)
+    assert set(used) == {engine} and result["timing"]["engine"] == engine
+    assert result["rows"][0]["engine"] == engine
+    used.clear()
+    row, _ = case_row("checker-tilted", "uniform", 16, "shuffled", 2, engine=engine)
+    assert set(used) == {engine} and row["engine"] == engine
+
+
+def test_bad_engines_are_refused_before_work():
+    from analysis.table import plan_table
+
+    with pytest.raises(ValueError, match=r"engine must be one of \('auto', 'numpy', 'numba'\), "
+                       "got 'cuda'"):
+        plan_table("checker-front", ["uniform"], [4], 2, engine="cuda")
+    # the adaptive rows trace with numpy only, and a table's rows share one engine
+    with pytest.raises(ValueError, match="engine 'numba' cannot time the adaptive rows"):
+        plan_table("checker-pinhole", ["uniform"], [4], 2, adaptive=("four-corners",),
+                   engine="numba")
+    plan = plan_table("checker-pinhole", ["uniform"], [4], 2, adaptive=("four-corners",))
+    assert plan.engine == "numpy" and {job[-1] for job in plan.jobs} == {"numpy"}
+
+
+def test_the_table_and_pareto_commands_take_engine_and_print_it(tmp_path):
+    from analysis.cli import _build_parser
+    from analysis.cli._options import ENGINES
+    from analysis.timing import ENGINES as library
+
+    assert ENGINES == library
+    pareto = _build_parser().parse_args(["pareto", "-o", "p.png", "--engine", "numpy"])
+    assert pareto.engine == "numpy"
+    out = run("table", "--scene", "rect-focus", "--samplers", "uniform", "--spp", "4",
+              "--trials", "2", "--engine", "numpy")
+    assert out.returncode == 0, out.stderr
+    assert "on engine numpy (numpy arrays) for every row" in out.stdout.splitlines()[0]
+
+
+def test_a_render_is_timed_until_enough_time_is_measured(monkeypatch):
+    """`steady_seconds` on a fake clock: repeats until MIN_SECONDS are timed, at most
+    MAX_REPEATS, at least ``min_repeats``."""
+    import analysis.timing as timing
+
+    def clock(step):
+        now = [0.0]
+
+        def perf_counter():
+            now[0] += step                  # a render measures one step
+            return now[0]
+        return perf_counter
+    calls = []
+    for step, expected in ((0.001, 10), (0.00001, timing.MAX_REPEATS), (0.5, 1)):
+        monkeypatch.setattr(timing.time, "perf_counter", clock(step))
+        calls.clear()
+        result, seconds, count = timing.steady_seconds(lambda: calls.append(1) or "first")
+        assert (result, count, len(calls)) == ("first", expected, expected)
+        assert seconds == pytest.approx(step)
+    monkeypatch.setattr(timing.time, "perf_counter", clock(0.5))
+    assert timing.steady_seconds(lambda: None, min_repeats=5, statistic=min)[2] == 5

@@ -123,7 +123,9 @@ def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0, slopes=True, re
                      .reshape(n, dim) for s in seeds])
     claims = info.claims if info is not None else {}
     measured = None
-    if slopes and (info is None or info.default_dim >= 2 or dim >= 2):
+    # slopes go through the checked sampler call, which refuses points outside [0, 1):
+    # their RMSE would mean nothing, and the report says so (in_unit_cube False)
+    if slopes and in_unit_cube(data) and (info is None or info.default_dim >= 2 or dim >= 2):
         from ._slopes import slopes as measure
 
         def one_at_a_time(n, dim=2, *, rng=None, batch=None):

@@ -56,6 +56,7 @@ def check_suffix(path, allowed, option):
 # used (`strategies`), and the two names kept here are tested equal to the library's.
 DEFAULT_SCENE = "checker-tilted"             # analysis.table.DEFAULT_SCENE
 FIGURE_SUFFIXES = (".png", ".svg", ".pdf")   # analysis.figures.style.FIGURE_FORMATS
+ENGINES = ("auto", "numpy", "numba")        # analysis.timing.ENGINES
 FIGURE_HELP = "figure: .png, .svg or .pdf, by the suffix"
 STRATEGY_HELP = ("shuffled: pixel, lens and time stratified alone and paired at random "
                  "(padding); joint: one sampler over all dimensions; identity: paired in "
@@ -78,6 +79,10 @@ HELP = {
     "progress": "progress bar on stderr (default: only on a terminal)",
     "strategy": STRATEGY_HELP,
     "format": "output format (default: %(default)s)",
+    "engine": "numba: the compiled kernels, numpy: numpy arrays; auto: numba for an "
+              "analytic scene where numba imports: in a table always (one engine for every "
+              "row; numpy with adaptive rows), for a render once the process's rays reach "
+              "2**21, where loading the kernels pays (default: %(default)s)",
 }
 
 
@@ -115,6 +120,11 @@ def seed(text):
     if value < 0:
         raise argparse.ArgumentTypeError(f"expected a non-negative integer, got {text!r}")
     return value
+
+
+def add_engine(parser):
+    """``--engine`` (the names are `analysis.timing.ENGINES`, tested equal)."""
+    parser.add_argument("--engine", choices=ENGINES, default="auto", help=HELP["engine"])
 
 
 def add_seed(parser):
@@ -210,15 +220,23 @@ def add_workers(parser):
     parser.add_argument("--workers", type=int, default=None, help=HELP["workers"])
 
 
-def chosen_scene(args, bytes_per_pixel=None):
+# bytes a pixel costs at the least wherever a scene is rendered: one image being made and
+# one kept (float64), as `scenes.RENDER_BYTES` measured
+IMAGE_BYTES = 32
+
+
+def chosen_scene(args, bytes_per_pixel=IMAGE_BYTES):
     """The scene of ``--scene`` with ``--resolution`` applied, its memory checked."""
     from raytrace import load_scene
 
     scene = load_scene(args.scene)
+    option = f"the resolution of {args.scene}"
     if getattr(args, "resolution", None) is not None:
         scene = with_resolution(scene, args.resolution)
-    if bytes_per_pixel is not None:
-        check_memory(scene, bytes_per_pixel)
+        option = "--resolution"
+    # a resolution too big for one image was a numpy MemoryError traceback
+    # (error-spectrum, coverage, convergence), or a message naming only --spp
+    check_memory(scene, bytes_per_pixel, option)
     return scene
 
 

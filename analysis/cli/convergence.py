@@ -13,7 +13,8 @@ import time
 
 from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, DEFAULT_SCENE, HELP, add_n, add_progress,
                        add_samplers, add_seed, add_spp, add_strategy, add_trials, add_workers,
-                       check_suffix, names, strategies, with_resolution)
+                       check_memory, check_suffix, chosen_scene, IMAGE_BYTES, names,
+                       strategies, with_resolution)
 from .._io import dumps
 
 
@@ -109,6 +110,7 @@ def run_scene_demo(args):
         scene = load_scene(name)
         if args.resolution is not None:
             scene = with_resolution(scene, args.resolution)
+        check_memory(scene, IMAGE_BYTES)
         result = error_table(scene, None, [args.spp], trials, seed=args.seed,
                              workers=args.workers, progress=args.progress)
         print(to_markdown(result))
@@ -178,8 +180,6 @@ def run_convergence(args):
     check_suffix(args.data, (".json",), "--data")
     specs = names(args.samplers, "--samplers") or []
     if args.integrand is None:
-        from raytrace import load_scene
-
         from ..convergence import DEFAULT_SCENE_COUNTS, scene_convergence
         if args.n is not None:
             if args.spp is not None:
@@ -188,9 +188,7 @@ def run_convergence(args):
             args.spp = args.n
         counts = DEFAULT_SCENE_COUNTS if args.spp is None else args.spp
         trials = 8 if args.trials is None else args.trials
-        scene = load_scene(args.scene)
-        if args.resolution is not None:
-            scene = with_resolution(scene, args.resolution)
+        scene = chosen_scene(args)
         if args.per_interval is not None:
             raise ValueError("--per-interval is for --integrand; on a scene each pixel's "
                              "--trials renders make its interval")

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import time
 
-from ._options import (add_progress, add_samplers, add_scene, add_seed, add_spp, add_strategy,
-                       check_suffix, chosen_samplers, chosen_scene, deprecated, strategies)
+from ._options import (add_engine, add_progress, add_samplers, add_scene, add_seed, add_spp,
+                       add_strategy, check_suffix, chosen_samplers, chosen_scene, deprecated,
+                       strategies)
 from .._io import dumps
 
 # bytes a pixel costs, about twice what was measured (peak RSS): a 20000 x 20000 PNG
@@ -25,8 +26,7 @@ def add_commands(commands):
     add_spp(ren)
     add_strategy(ren)
     add_seed(ren)
-    ren.add_argument("--engine", choices=("auto", "numpy", "numba"), default="auto",
-                     help="auto: the compiled kernel from 2**20 rays on")
+    add_engine(ren)
     ren.add_argument("--scale", type=int, default=None,
                      help="PNG pixels per rendered pixel, nearest neighbour (default: enough "
                      "for a picture at least 384 pixels wide)")

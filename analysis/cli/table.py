@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, add_format, add_progress, add_samplers,
-                       add_scene, add_seed, add_spp, add_strategy, add_trials, check_suffix,
-                       chosen_samplers, chosen_scene, deprecated, names, strategies)
+from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, add_engine, add_format, add_progress,
+                       add_samplers, add_scene, add_seed, add_spp, add_strategy, add_trials,
+                       check_suffix, chosen_samplers, chosen_scene, deprecated, names,
+                       strategies)
 
 
 def add_case_options(parser):
@@ -15,6 +16,7 @@ def add_case_options(parser):
     add_seed(parser)
     add_strategy(parser)
     add_progress(parser)
+    add_engine(parser)
 
 
 def add_commands(commands):
@@ -59,7 +61,8 @@ def _table(args, spps, adaptive_blur=False):
     return error_table(chosen_scene(args), chosen, spps, args.trials, seed=args.seed,
                        strategies=strategies(args), workers=args.workers,
                        adaptive_blur=adaptive_blur, adaptive=adaptive,
-                       budget=getattr(args, "budget", None), progress=args.progress)
+                       budget=getattr(args, "budget", None), progress=args.progress,
+                       engine=args.engine)
 
 
 def run_table(args):

@@ -117,12 +117,14 @@ def what_changed(left, right):
 
 
 TABLE_COLUMNS = ("sampler", "spp", "strategy", "RMSE", "± SE", "x uniform", "bias",
-                 "ms/render", "efficiency")
+                 "ms/render", "efficiency", "engine")
 
 
 def row_cells(row, uniform_row):
-    """The page's table cells of a row, formatted as `samplab table` formats them."""
+    """The page's table cells of a row, formatted as `samplab table` formats them; the
+    time is the table's (`analysis.timing`), on the engine the last cell names."""
     ratio = ratio_to_uniform(row, uniform_row)
     return (row["sampler"], str(row["spp"]), row["strategy"], f"{row['rmse']:.5f}",
             f"{row['rmse_se']:.5f}", "-" if math.isnan(ratio) else f"{ratio:.2f}",
-            f"{row['bias']:+.5f}", f"{row['seconds'] * 1e3:.2f}", f"{row['efficiency']:.3g}")
+            f"{row['bias']:+.5f}", f"{row['seconds'] * 1e3:.2f}", f"{row['efficiency']:.3g}",
+            row["engine"])
