@@ -73,16 +73,19 @@ def _check_table_memory(scene, cases, trials, workers):
     """ValueError before any work when the renders in flight and the kept images will not
     fit (a table at 10**8 spp died after 78 s in a worker the kernel had killed)."""
     from raytrace import render_memory
-    from samplers import check_memory
+    from samplers import available_memory, check_memory
 
     columns, rows = scene.camera.resolution
     largest = max(spp for _, spp, _ in cases)
     # every trial's image is kept, then stacked per case (a second copy of one case)
     kept = 8 * columns * rows * (len(cases) * trials + trials)
+    # when the kept images alone do not fit, no --spp or --workers will help
+    hint = (f"; lower --resolution (now {columns}x{rows}), --trials or --samplers"
+            if kept > available_memory() else "; lower --spp, --trials or --workers")
     check_memory(kept + min(workers, len(cases) * trials) * render_memory(scene, largest),
                  f"the table ({len(cases)} case{'s' if len(cases) > 1 else ''} x {trials} trials, "
                  f"spp up to {largest}, "
-                 f"{workers} workers)", "; lower --spp, --trials or --workers")
+                 f"{workers} workers)", hint)
 
 
 # a row's bootstrap-t coverage from at most this many random pixels (binomial SE <= 0.008;
@@ -195,6 +198,11 @@ def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFA
         if strategy not in raytrace.STRATEGIES:
             raise ValueError(f"strategy must be one of {raytrace.STRATEGIES}, got {strategy!r} "
                              "(adaptive rows come from adaptive=, --adaptive on the command line)")
+    workers = (os.cpu_count() or 1) if workers is None else check_int(workers, "workers")
+    # memory first: checking a case draws its pixel's samples, seconds a sampler at 10**8
+    # spp (with every sampler asked for, one sampler's cases are a lower bound)
+    _check_table_memory(scene, [(name, spp, strategy) for name in samplers or ["any"]
+                                for spp in spps for strategy in strategies], trials, workers)
     left_out = []
     if samplers is None:
         names = applicable_samplers(scene, spps, strategies[0], left_out)
@@ -213,7 +221,6 @@ def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFA
             raise ValueError(f"adaptive must be one of {list(ADAPTIVE)}, got {kind!r}")
         _check_adaptive(scene, ADAPTIVE[kind], budget)
         cases.append((ADAPTIVE[kind], budget, "adaptive"))
-    workers = (os.cpu_count() or 1) if workers is None else check_int(workers, "workers")
     _check_table_memory(scene, cases, trials, workers)
     # one engine for every row, chosen (and its kernels loaded) before any work: 'auto'
     # deciding per table from its rays timed small tables on numpy and big ones compiled
