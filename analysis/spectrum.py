@@ -39,13 +39,16 @@ def _phases(x: np.ndarray, k_max: int) -> np.ndarray:
     return table.reshape(x.shape + (-1,))[..., : k_max + 1]
 
 
-def _power(xy: np.ndarray, k_max: int) -> np.ndarray:
-    """|sum_j exp(-2 pi i k . x_j)|^2 / n for stacked patterns (t, n, 2) -> (t, K, K)."""
+def _power(xy: np.ndarray, k_max: int, checkpoint=None) -> np.ndarray:
+    """|sum_j exp(-2 pi i k . x_j)|^2 / n for stacked patterns (t, n, 2) -> (t, K, K);
+    ``checkpoint()``, if given, is called before each chunk of points."""
     t, n = xy.shape[0], xy.shape[-2]
     # Points in chunks, so a large pattern never holds all its exponentials at once.
     step = max(1, _CHUNK_ELEMENTS // (t * (2 * k_max + 1)))
     s = np.zeros((t, k_max + 1, 2 * k_max + 1), dtype=np.complex128)
     for start in range(0, n, step):
+        if checkpoint is not None:
+            checkpoint()
         part = xy[:, start:start + step]
         # Real points: S(-k) = conj(S(k)), so kx >= 0 suffices; the rest is mirrored.
         ex = _phases(part[..., 0], k_max)                        # (t, chunk, k_max + 1)
@@ -99,7 +102,8 @@ def periodogram(points, k_max, *, dims=(0, 1)):
     return _power(xy[None], k_max)[0]
 
 
-def mean_periodogram(sampler, n, trials, k_max, *, rng=None, dims=(0, 1), dim=None):
+def mean_periodogram(sampler, n, trials, k_max, *, rng=None, dims=(0, 1), dim=None,
+                     checkpoint=None):
     """Mean periodogram of ``trials`` independent patterns of a sampler.
 
     Parameters
@@ -114,6 +118,9 @@ def mean_periodogram(sampler, n, trials, k_max, *, rng=None, dims=(0, 1), dim=No
         Dimensions projected on.
     dim : int, optional
         Dimensions drawn (default: the sampler's own, at least ``max(dims) + 1``).
+    checkpoint : callable, optional
+        Called before each chunk of 2**22 exponentials (a few tens of ms); it stops the
+        work by raising (the explorer's newer request replacing an older one).
 
     Returns
     -------
@@ -140,7 +147,7 @@ def mean_periodogram(sampler, n, trials, k_max, *, rng=None, dims=(0, 1), dim=No
     while done < trials:
         count = min(chunk, trials - done)
         xy = _project(fn(n, dim, rng=gen, batch=count), dims)
-        total += _power(xy, k_max).sum(axis=0)
+        total += _power(xy, k_max, checkpoint).sum(axis=0)
         done += count
     return total / trials
 

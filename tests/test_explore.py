@@ -4,6 +4,7 @@ import io
 import json
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -124,6 +125,13 @@ def test_the_page_in_chromium(tmp_path):
             assert row_cells(page, "multijitter", 4) is None
             assert change(page, "trials", 8) is None
             assert change(page, "spp", 64) is None
+            # an absurd request (100000 spp: seconds a trial) says so and a newer one stops
+            # it within a second: the page ends on the newer one's rows at once
+            started(page, set_input(page, "spp", 100000))
+            assert "takes a while" in page.locator(".samplab-status").inner_text()
+            clock = time.perf_counter()
+            assert change(page, "spp", 64) is None and row_cells(page, "multijitter", 64)
+            assert time.perf_counter() - clock < 5.0
 
             bad = tmp_path / "bad.toml"
             bad.write_text("[camera\nresolution = ")
@@ -133,13 +141,22 @@ def test_the_page_in_chromium(tmp_path):
                     ("right", "bogus", "unknown sampler 'bogus'", None),
                     ("right", "oa", None, ("oa", 64)),
                     ("spp", 8, "sampler 'oa' cannot make 8 samples per pixel", None),
-                    ("spp", 25, None, ("oa", 25))]:          # and the server still serves
+                    ("spp", 25, None, ("oa", 25)),
+                    ("spp", "abc", "spp must be an integer >= 1, got 'abc'", None),
+                    ("spp", 0, "spp must be an integer >= 1, got 0", None),
+                    ("spp", 25, None, ("oa", 25)),
+                    ("trials", 1, "trials must be an integer >= 2, got 1", None),
+                    ("trials", 100000, "trials must be at most 64 on the page", None),
+                    ("trials", 8, None, ("oa", 25)),
+                    ("seed", -1, "seed must be an integer >= 0, got -1", None),
+                    ("seed", 0, None, ("oa", 25))]:          # and the server still serves
                 message = change(page, which, value)
                 if row is not None:
                     assert message is None and row_cells(page, *row) is not None, message
                     continue
                 assert message is not None and words in message, message
                 assert "\n" not in message.strip(), message
+                assert page.locator(".samplab-done").count() == 0      # old results not done
             assert process.poll() is None
     assert "Traceback" not in process.stderr_text and "Error" not in process.stderr_text, \
         process.stderr_text
@@ -168,3 +185,84 @@ def test_positive_error_is_red_as_in_every_figure():
     assert list(palette) == error_palette(len(palette)) and ERROR_CMAP == "RdBu_r"
     notebooks = Path(ROOT, "notebooks").glob("*.ipynb")
     assert not [p.name for p in notebooks if 'cmap=\\"RdBu\\"' in p.read_text()]
+
+
+@pytest.mark.parametrize("box, typed, message", [
+    ("spp", "0", "spp must be an integer >= 1, got 0"),
+    ("spp", "-4", "spp must be an integer >= 1, got -4"),
+    ("spp", "abc", "spp must be an integer >= 1, got 'abc'"),
+    ("spp", "", "spp must be an integer >= 1, got ''"),
+    ("trials", "1", "trials must be an integer >= 2, got 1"),
+    ("trials", "100000", "trials must be at most 64 on the page, got 100000"),
+    ("seed", "-1", "seed must be an integer >= 0, got -1")])
+def test_out_of_range_input_is_one_line_before_any_work(box, typed, message):
+    """Issue 36: the page had kept 0, -4, abc, 1, 100000 and -1 in the boxes and its old
+    results marked done; the compute layer now refuses each in one line."""
+    from analysis.explore._compute import check_request
+
+    request = {"scene": "checker-tilted", "left": "uniform", "right": "jittered",
+               "spp": "16", "strategy": "shuffled", "seed": "0", "resolution": 64, "trials": "8"}
+    assert check_request(request) == {**request, "spp": 16, "seed": 0, "trials": 8}
+    assert check_request({**request, "spp": " 64 ", "seed": 3})["spp"] == 64
+    with pytest.raises(ValueError, match=f"^{message}"):
+        check_request({**request, box: typed})
+
+
+def test_the_tables_checks_apply_on_the_page_before_any_work():
+    from analysis.explore import scene_at
+    from analysis.explore._compute import check_sides, request_notes
+
+    scene = scene_at("checker-tilted", 64)
+    assert check_sides(scene, ("uniform", " jittered"), 16, "shuffled", 8, 0) == ["uniform", "jittered"]
+    # samplab table's memory check, in its words: 10**9 spp's rays in flight do not fit
+    with pytest.raises(ValueError, match=r"the table \(1 case x 8 trials, spp up to 1000000000.*GiB"):
+        check_sides(scene, ("uniform", "jittered"), 10**9, "shuffled", 8, 0)
+    with pytest.raises(ValueError, match="sampler 'oa' cannot make 8 samples per pixel"):
+        check_sides(scene, ("uniform", "oa"), 8, "shuffled", 8, 0)
+    assert request_notes(scene, ["uniform", "jittered"], 16, 8) == []
+    assert request_notes(scene, ["poisson", "uniform"], 16, 8) == [
+        "poisson draws its points one at a time (serial): expect tens of seconds"]
+    assert request_notes(scene, ["uniform", "jittered"], 100000, 8) == [
+        "4.4e+09 rays: this takes a while; any change stops it"]   # 64 x 43 x 100000 x 8 x 2
+
+
+def test_a_newer_request_stops_an_absurd_one_within_a_second():
+    """Issue 36: the older request stopped only between trials (seconds each at 100000
+    spp); now before each render chunk and each periodogram chunk."""
+    import threading
+    import time
+
+    from analysis.explore import compute_side, scene_at
+    from analysis.explore._compute import periodogram_patterns
+    from analysis.spectrum import mean_periodogram
+    from analysis.table import Cancelled
+
+    scene = scene_at("checker-tilted", 32)
+    compute_side(scene, "jittered", 4, "shuffled", 0, 2)          # the kernels and reference
+    newer, outcome = threading.Event(), {}
+
+    def absurd():
+        try:
+            compute_side(scene, "jittered", 100000, "shuffled", 0, 8, cancelled=newer.is_set)
+        except Cancelled:
+            outcome["stopped"] = time.perf_counter()
+
+    thread = threading.Thread(target=absurd)
+    thread.start()
+    time.sleep(1.0)                              # inside the first trials' renders
+    asked = time.perf_counter()
+    newer.set()
+    thread.join(30)
+    assert "stopped" in outcome and outcome["stopped"] - asked < 1.0, outcome
+    # the periodogram asks too (64 patterns of 100000 points took 21 s), and keeps to
+    # 2**16 points past 1024 spp
+    calls = []
+
+    def checkpoint():
+        calls.append(1)
+        if len(calls) > 2:
+            raise Cancelled("newer")
+    with pytest.raises(Cancelled):
+        mean_periodogram("jittered", 100000, 4, 16, rng=0, checkpoint=checkpoint)
+    assert len(calls) == 3
+    assert [periodogram_patterns(s) for s in (16, 1024, 4096, 100000)] == [64, 64, 16, 1]

@@ -225,11 +225,6 @@ def add_workers(parser):
 IMAGE_BYTES = 32
 
 
-# bytes a pixel costs at the least wherever a scene is rendered: one image being made and
-# one kept (float64), as `scenes.RENDER_BYTES` measured
-IMAGE_BYTES = 32
-
-
 def chosen_scene(args, bytes_per_pixel=IMAGE_BYTES):
     """The scene of ``--scene`` with ``--resolution`` applied, its memory checked."""
     from raytrace import load_scene

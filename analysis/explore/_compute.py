@@ -21,6 +21,11 @@ RESOLUTIONS = (32, 64, 128, 256)
 DEFAULTS = {"scene": "checker-tilted", "samplers": ("uniform", "jittered"), "spp": 16,
             "strategy": "shuffled", "seed": 0, "resolution": 64, "trials": 8}
 PERIODOGRAM_PATTERNS, PERIODOGRAM_K = 64, 16
+# the periodogram's points at most (64 patterns up to 1024 spp, fewer above): its cost is
+# points x (2K + 1)**2, 0.3 s at this count; 64 patterns of 100000 points took 21 s
+PERIODOGRAM_POINTS = 1 << 16
+TRIALS_MAX = 64          # a change stays seconds long; larger tables are `samplab table`'s
+LONG_RAYS = 10**8        # the rays of a request past which the page says it takes a while
 
 _references: dict = {}
 _lock = threading.Lock()
@@ -51,6 +56,68 @@ def reference_of(scene):
         return _references[key]
 
 
+def _integer(value, name, minimum, maximum=None):
+    """``value`` (typed text or an int) as an int in [minimum, maximum], checked as the
+    library checks it (`samplers.check_int`); ValueError naming the box and the value."""
+    from samplers import check_int
+
+    if isinstance(value, str):
+        try:
+            value = int(value.strip())
+        except ValueError:
+            raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}") from None
+    if value is None:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got nothing")
+    value = check_int(value, name, minimum=minimum)
+    if maximum is not None and value > maximum:
+        raise ValueError(f"{name} must be at most {maximum} on the page, got {value} "
+                         "(samplab table takes more)")
+    return value
+
+
+def check_request(request):
+    """The page's ``request`` (a dict: scene, left, right, spp, strategy, seed,
+    resolution, trials) with spp, seed and trials, typed text or ints, made ints:
+    spp >= 1, seed >= 0, trials 2 .. `TRIALS_MAX`. ValueError (one line) otherwise."""
+    return {**request, "spp": _integer(request["spp"], "spp", 1),
+            "seed": _integer(request["seed"], "seed", 0),
+            "trials": _integer(request["trials"], "trials", 2, TRIALS_MAX)}
+
+
+def check_sides(scene, names, spp, strategy, trials, seed):
+    """Every ValueError of the page's cases before any of their work, as `samplab table`
+    raises them (`analysis.table.plan_table`: the sampler, the spp it takes, the memory
+    of the renders and kept trials); returns the names resolved."""
+    import samplers
+
+    from ..table import plan_table
+
+    entries = [samplers.resolve(n.strip() if isinstance(n, str) else n) for n in names]
+    for entry in entries:
+        plan_table(scene, [entry.name], [spp], trials, seed=seed, workers=1,
+                   strategies=("joint" if entry.screen else strategy,))
+    return [entry.name for entry in entries]
+
+
+def request_notes(scene, names, spp, trials):
+    """What the page says beside 'computing...': a serial sampler is slow (poisson took
+    15-28 s a change), and a request of more than `LONG_RAYS` rays takes a while."""
+    import samplers
+
+    notes = [f"{name} draws its points one at a time (serial): expect tens of seconds"
+             for name in dict.fromkeys(names) if samplers.info(name).serial]
+    columns, rows = scene.camera.resolution
+    rays = columns * rows * spp * trials * (len(set(names)) + ("uniform" not in names))
+    if rays > LONG_RAYS:
+        notes.append(f"{rays:.1e} rays: this takes a while; any change stops it")
+    return notes
+
+
+def periodogram_patterns(spp):
+    """The periodogram's patterns at ``spp``: 64, fewer past `PERIODOGRAM_POINTS` points."""
+    return max(1, min(PERIODOGRAM_PATTERNS, PERIODOGRAM_POINTS // spp))
+
+
 @dataclass(frozen=True)
 class Side:
     """One sampler's column of the page."""
@@ -67,28 +134,45 @@ class Side:
 def compute_side(scene, sampler, spp, strategy, seed, trials, *, cancelled=None):
     """The `Side` of ``sampler``: its error-table row and pictures. A screen sampler
     (zsobol, dithered) is rendered with strategy 'joint', the only one it takes.
-    ValueError (one line) for a sampler, spp or strategy the case cannot take."""
+    ValueError (one line) for a sampler, spp or strategy the case cannot take.
+    ``cancelled``, a callable, is asked before each render chunk (milliseconds apart,
+    `raytrace.cancellable`) and between the steps; `analysis.table.Cancelled` once it
+    says True."""
+    import contextlib
+
     import samplers
 
     from ..figures.strata import guaranteed_strata
     from ..spectrum import mean_periodogram
-    from ..table import case_row, case_seed
-    from raytrace import render_samples
+    from ..table import Cancelled, case_row, case_seed
+    from raytrace import Cancelled as RenderCancelled, cancellable, render_samples
+
+    def check():
+        if cancelled is not None and cancelled():
+            raise Cancelled("a newer request replaced this one")
 
     entry = samplers.resolve(sampler.strip() if isinstance(sampler, str) else sampler)
     strategy = "joint" if entry.screen else strategy
     reference = reference_of(scene)
-    row, images = case_row(scene, entry.name, spp, strategy, trials, seed=seed,
-                           reference=reference, cancelled=cancelled)
+    check()
+    try:
+        # between trials is not enough: one trial at 100000 spp renders for seconds
+        with cancellable(cancelled) if cancelled is not None else contextlib.nullcontext():
+            row, images = case_row(scene, entry.name, spp, strategy, trials, seed=seed,
+                                   reference=reference, cancelled=cancelled)
+    except RenderCancelled:
+        raise Cancelled("a newer request replaced this one") from None
+    check()
     # the samples the render shown (the row's first trial, seeded as case_row seeds it)
     # traces in its centre pixel
     columns, rows = scene.camera.resolution
     pattern = render_samples(scene, entry.name, spp, strategy=strategy,
                              rng=case_seed(seed, entry.name, spp, strategy, 0),
                              pixels=[(columns // 2, rows // 2)])[0, :, :2]
-    periodogram = mean_periodogram(entry, spp, PERIODOGRAM_PATTERNS, PERIODOGRAM_K, rng=seed,
-                                   dim=max(2, entry.default_dim) if entry.dims is None
-                                   else entry.dims[0])
+    check()
+    periodogram = mean_periodogram(entry, spp, periodogram_patterns(spp), PERIODOGRAM_K,
+                                   rng=seed, dim=max(2, entry.default_dim) if entry.dims is None
+                                   else entry.dims[0], checkpoint=check)
     return Side(entry.name, strategy, row, images[0], images[0] - reference.image, pattern,
                 guaranteed_strata(entry.name, spp, dim=2 if entry.dims is None else entry.dims[0]),
                 periodogram)

@@ -2,8 +2,10 @@
 
 Work runs off the page's event loop (an executor thread; the callback awaits it), and a
 newer request replaces an older one: each change takes a new generation number, the
-older computation stops between trials (`analysis.table.run_plan(cancelled=)`) and
-its results are dropped. Errors of the user's input are one line on the page.
+older computation stops before its next render chunk (`raytrace.cancellable`, a few ms
+apart) and its results are dropped. The request is checked before any work, as
+`samplab table` checks it (`check_request`, `check_sides`); an error of the user's
+input is one line on the page, in place of the 'done' of the results still shown.
 """
 
 from __future__ import annotations
@@ -15,8 +17,9 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
-from ._compute import (DEFAULTS, PERIODOGRAM_K, RESOLUTIONS, TABLE_COLUMNS, compute_side,
-                       row_cells, scene_at, what_changed)
+from ._compute import (DEFAULTS, PERIODOGRAM_K, RESOLUTIONS, TABLE_COLUMNS, check_request,
+                       check_sides, compute_side, request_notes, row_cells, scene_at,
+                       what_changed)
 
 _executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="samplab-explore")
 SIZE = 190                     # pixels of a plot's frame: both samplers fit 1280 x 720
@@ -151,14 +154,16 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
                                           options=names, restrict=False, min_characters=0, width=160)
     w_right = pn.widgets.AutocompleteInput(name="Sampler B", value=options["samplers"][1],
                                            options=names, restrict=False, min_characters=0, width=160)
-    w_spp = pn.widgets.IntInput(name="spp", value=int(options["spp"]), start=1, width=90)
+    # text boxes, not IntInput: its bounded number box kept 0, -4 or abc in view while
+    # the page went on showing the old results as done; whatever is typed now reaches
+    # the compute layer (check_request), and the page says what is wrong
+    w_spp = pn.widgets.TextInput(name="spp", value=str(options["spp"]), width=90)
     w_strategy = pn.widgets.Select(name="Strategy", value=options["strategy"],
                                    options=list(raytrace.STRATEGIES), width=110)
-    w_seed = pn.widgets.IntInput(name="Seed", value=int(options["seed"]), start=0, width=90)
+    w_seed = pn.widgets.TextInput(name="Seed", value=str(options["seed"]), width=90)
     w_resolution = pn.widgets.Select(name="Width (px)", value=int(options["resolution"]),
                                      options=list(RESOLUTIONS), width=100)
-    w_trials = pn.widgets.IntInput(name="Trials", value=int(options["trials"]), start=2, end=64,
-                                   width=80)
+    w_trials = pn.widgets.TextInput(name="Trials", value=str(options["trials"]), width=80)
     widgets = [w_scene, w_left, w_right, w_spp, w_strategy, w_seed, w_resolution, w_trials]
 
     left = Column("A")
@@ -169,13 +174,22 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
     generation = itertools.count()
     latest = [0]
 
-    def compute(request, mine):
+    def prepare(request):
+        """The request checked before any work, as `samplab table` checks it, and the
+        page's notes on it (quick: scene files, case and memory checks)."""
+        request = check_request(request)
+        scene_ = scene_at(request["scene"], request["resolution"])
+        names = check_sides(scene_, (request["left"], request["right"]), request["spp"],
+                            request["strategy"], request["trials"], request["seed"])
+        return request, scene_, names, request_notes(scene_, names, request["spp"],
+                                                     request["trials"])
+
+    def compute(request, scene_, names, mine):
         def cancelled():
             return latest[0] != mine
-        scene_ = scene_at(request["scene"], request["resolution"])
         sides = [compute_side(scene_, name, request["spp"], request["strategy"], request["seed"],
                               request["trials"], cancelled=cancelled)
-                 for name in (request["left"], request["right"])]
+                 for name in names]
         uniform = next((s.row for s in sides if s.sampler == "uniform" and s.strategy == sides[0].strategy), None)
         if uniform is None:
             uniform = compute_side(scene_, "uniform", request["spp"], sides[0].strategy,
@@ -189,18 +203,28 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
         request = {"scene": w_scene.value.strip(), "left": w_left.value, "right": w_right.value,
                    "spp": w_spp.value, "strategy": w_strategy.value, "seed": w_seed.value,
                    "resolution": w_resolution.value, "trials": w_trials.value}
-        status.object = f'<span class="samplab-status" data-request="{mine}">computing...</span>'
-        loop = asyncio.get_running_loop()
-        try:
-            sides, uniform = await loop.run_in_executor(_executor, compute, request, mine)
-        except Cancelled:
-            return
-        except (ValueError, TypeError, OSError) as exc:
+
+        def failed(exc):
             if latest[0] == mine:
                 message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
                 status.object = (f'<span class="samplab-error" data-request="{mine}" '
                                  f'style="color:#b00">{html.escape(message)}</span>')
+
+        try:
+            request, scene_, names, notes = prepare(request)
+        except (ValueError, TypeError, OSError) as exc:
+            return failed(exc)                 # the old results stay, no longer marked done
+        note = "".join(f"; {html.escape(n)}" for n in notes)
+        status.object = (f'<span class="samplab-status" data-request="{mine}">computing...'
+                         f'{note}</span>')
+        loop = asyncio.get_running_loop()
+        try:
+            sides, uniform = await loop.run_in_executor(_executor, compute, request, scene_,
+                                                        names, mine)
+        except Cancelled:
             return
+        except (ValueError, TypeError, OSError) as exc:
+            return failed(exc)
         if latest[0] != mine:
             return                                       # a newer request replaced this one
 
