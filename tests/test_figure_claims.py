@@ -115,6 +115,25 @@ def test_pareto_points_carry_their_samples_per_pixel(drawn):
     assert labels == ["1", "1", "4", "4"]
 
 
+def test_pareto_draws_overhead_dominated_points_open_and_says_so(drawn):
+    """At 48 x 32 compiled, 1 to 16 spp all took ~0.25 ms (16 spp 'faster' than 1): a
+    point under twice its case's one-pixel render is drawn open, the title says its time
+    is fixed cost, and names the engine (issue 36)."""
+    from analysis.figures.plots import pareto_figure
+
+    rows = [{"sampler": "uniform", "spp": spp, "rmse": 1 / spp, "seconds": seconds,
+             "fixed_seconds": 1e-3} for spp, seconds in ((1, 1.1e-3), (16, 1.9e-3), (256, 5e-3))]
+    result = {"scene": "checker-tilted", "arguments": {"trials": 4}, "rows": rows,
+              "timing": {"engine": "numba"}}
+    pareto_figure(result, "unused.png")
+    ax = drawn[0].axes[0]
+    faces = [line.get_markerfacecolor() for line in ax.lines if line.get_marker() == "o"
+             and len(line.get_xdata()) == 1]
+    assert faces[:2] == ["white", "white"] and faces[2] != "white"
+    assert "engine numba" in ax.get_title() and "fixed cost" in ax.get_title()
+    assert any("one-pixel render" in t.get_text() for t in ax.get_legend().get_texts())
+
+
 def test_the_gallery_shows_the_strata_each_sampler_guarantees(drawn):
     import samplers
     from analysis.figures.lecture import gallery

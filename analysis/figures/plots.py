@@ -82,25 +82,49 @@ def pareto_frontier(points):
 
 
 def pareto_figure(result, path):
-    """RMSE against seconds per render on log-log axes, a line per sampler, frontier marked."""
+    """RMSE against seconds per render on log-log axes, a line per sampler, frontier marked.
+
+    A point whose render takes under OVERHEAD_FACTOR times a one-pixel render of its case
+    (`analysis.timing.overhead_dominated`) is drawn open: its time is mostly a render's
+    fixed cost, which does not grow with the samples (at 48 x 32, 1 to 16 spp all take
+    about 0.25 ms compiled), and the title says so: the order of such points in time is
+    the timer's, not the samplers'.
+    """
+    from matplotlib.lines import Line2D
+
+    from ..timing import OVERHEAD_FACTOR, overhead_dominated
+
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8.5, 6), layout="constrained")
     rows = result["rows"]
+    fixed = [overhead_dominated(r) for r in rows]
     for name in dict.fromkeys(r["sampler"] for r in rows):
-        mine = [r for r in rows if r["sampler"] == name]
-        line, = ax.plot([r["seconds"] for r in mine], [r["rmse"] for r in mine], "o-", ms=4,
+        mine = [(r, f) for r, f in zip(rows, fixed) if r["sampler"] == name]
+        line, = ax.plot([r["seconds"] for r, _ in mine], [r["rmse"] for r, _ in mine], "-",
                         label=name)
-        for r in mine:                        # each point's samples per pixel
+        color = line.get_color()
+        for r, f in mine:                     # each point's samples per pixel
+            ax.plot(r["seconds"], r["rmse"], "o", ms=5, color=color, mec=color,
+                    mfc="white" if f else color)
             ax.annotate(f"{r['spp']:g}", (r["seconds"], r["rmse"]), textcoords="offset points",
-                        xytext=(4, 3), fontsize=8, color=line.get_color())
+                        xytext=(4, 3), fontsize=8, color=color)
     points = [(r["seconds"], r["rmse"]) for r in rows]
     front = pareto_frontier(points)
     ax.plot([points[i][0] for i in front], [points[i][1] for i in front], "k--", lw=1.5,
             label="Pareto frontier", zorder=0)
-    ax.set(xscale="log", yscale="log", xlabel="seconds per render", ylabel="RMSE",
-           title=f"{result['scene']}: {result['arguments']['trials']} trials per point, "
-                 "labels: samples per pixel")
-    ax.legend(ncol=2)
+    handles, _ = ax.get_legend_handles_labels()
+    if any(fixed):
+        handles.append(Line2D([], [], ls="", marker="o", mfc="white", mec="k",
+                              label=f"open: under {OVERHEAD_FACTOR:g}x a one-pixel render"))
+    timing = result.get("timing")
+    engine = f", engine {timing['engine']}" if timing else ""
+    title = (f"{result['scene']}: {result['arguments']['trials']} trials per point{engine}, "
+             "labels: samples per pixel")
+    if any(fixed):
+        title += "\nopen points: time mostly a render's fixed cost, not its samples"
+    ax.set(xscale="log", yscale="log", xlabel="seconds per render (steady state, median)",
+           ylabel="RMSE", title=title)
+    ax.legend(handles=handles, ncol=2)
     save(fig, path)
 
 
