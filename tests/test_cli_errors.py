@@ -1,5 +1,6 @@
 """Careless input: one line on stderr, exit code 2, no traceback, no file, before work."""
 
+import json
 import subprocess
 import sys
 
@@ -164,3 +165,47 @@ def test_jupyter_checkpoints_are_ignored():
                           "notebooks/.ipynb_checkpoints/01-camera-checkpoint.ipynb"],
                          cwd=Path(__file__).parents[1])
     assert out.returncode == 0
+
+
+@pytest.mark.parametrize("args, written", [
+    (["render", "--scene", "checker-front", "--resolution", "8x6", "-o", "{tmp}/r.png"], ["r.png"]),
+    (["pareto", "--scene", "checker-front", "--resolution", "8x6", "--samplers", "uniform",
+      "--spp", "1,2", "--trials", "2", "-o", "{tmp}/p.png", "--data", "{tmp}/p.csv"], ["p.png", "p.csv"]),
+    (["variance", "--scene", "checker-front", "--resolution", "8x6", "--trials", "2",
+      "-o", "{tmp}/v.png"], ["v.png"]),
+    (["error-spectrum", "--scene", "checker-front", "--resolution", "16x16", "--samplers", "uniform",
+      "--trials", "2", "-o", "{tmp}/e.png"], ["e.png"]),
+    (["periodogram", "jittered", "-n", "16", "--trials", "2", "-o", "{tmp}/g.png"], ["g.png"]),
+])
+def test_a_command_that_writes_a_file_says_so(tmp_path, args, written):
+    """Issue 36: these five printed nothing at all, where `figures` says what it wrote."""
+    out = run(*[a.format(tmp=tmp_path) for a in args])
+    assert out.returncode == 0, out.stderr
+    assert out.stderr.splitlines()[-1] == "samplab: wrote " + ", ".join(
+        str(tmp_path / name) for name in written)
+
+
+def test_samples_follows_the_suffix_of_o_or_refuses_it(tmp_path):
+    """Issue 36: `samples -o pts.png` wrote csv text into pts.png."""
+    import numpy as np
+
+    out = run("samples", "jittered", "-n", "4", "-o", str(tmp_path / "pts.png"))
+    assert out.returncode == 2 and "not a picture" in out.stderr and not list(tmp_path.iterdir())
+    out = run("samples", "jittered", "-n", "4", "-o", str(tmp_path / "p.json"), "--format", "csv")
+    assert out.returncode == 2 and "names json, --format says csv" in out.stderr
+    assert run("samples", "jittered", "-n", "4", "-o", str(tmp_path / "p.npy")).returncode == 0
+    assert np.load(tmp_path / "p.npy").shape == (4, 2)
+    assert run("samples", "jittered", "-n", "4", "-o", str(tmp_path / "p.json")).returncode == 0
+    assert len(json.loads((tmp_path / "p.json").read_text())) == 4
+
+
+def test_audit_of_point_files_refuses_the_options_of_a_sampler(tmp_path):
+    """Issue 36: `audit FILE --n 16` audited the file's points, its -n silently unused."""
+    for name in ("a.csv", "b.csv"):
+        assert run("samples", "jittered", "-n", "16", "-o", str(tmp_path / name)).returncode == 0
+    files = [str(tmp_path / "a.csv"), str(tmp_path / "b.csv")]
+    out = run("audit", *files, "--n", "16")
+    assert out.returncode == 2 and "-n does not apply to point files" in out.stderr
+    out = run("audit", *files, "--dim", "2", "--seed", "3")
+    assert out.returncode == 2 and "--dim, --seed do not apply" in out.stderr
+    assert run("audit", *files, "--format", "json").returncode == 0

@@ -133,8 +133,9 @@ def test_old_spellings_still_work_with_one_deprecation_line(tmp_path, old, new):
     now = samplab(*[a.format(tmp=tmp_path) for a in new])
     assert was.returncode == 0 == now.returncode, was.stderr + now.stderr
     assert was.stdout == now.stdout
-    lines = was.stderr.strip().splitlines()
-    assert len(lines) == 1 and "deprecated" in lines[0] and now.stderr.strip() == ""
+    said = [line for line in now.stderr.splitlines() if not line.startswith("samplab: wrote ")]
+    lines = [line for line in was.stderr.splitlines() if not line.startswith("samplab: wrote ")]
+    assert len(lines) == 1 and "deprecated" in lines[0] and said == []
     outputs = sorted(tmp_path.iterdir())
     if outputs and outputs[0].suffix == ".npy":
         assert (tmp_path / "a.npy").read_bytes() == (tmp_path / "b.npy").read_bytes()

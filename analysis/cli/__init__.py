@@ -36,7 +36,10 @@ class _Parser(argparse.ArgumentParser):
 
     def parse_known_args(self, args=None, namespace=None):
         self._given = set()
-        return super().parse_known_args(args, namespace)
+        namespace, extras = super().parse_known_args(args, namespace)
+        # the dests typed (not defaulted), for a command to refuse what does not apply
+        namespace._given = getattr(namespace, "_given", set()) | self._given
+        return namespace, extras
 
     def _get_values(self, action, arg_strings):
         # argparse lets the last of a repeated option win: `--seed 1 --seed 2` ran seed 2

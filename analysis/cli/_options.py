@@ -276,6 +276,17 @@ def check_outputs(args):
             check_output(path, option)
 
 
+def tell_written():
+    """``samplab: wrote PATH[, PATH]`` on stderr, as `figures` says where its files went: a
+    command whose only output is a file printed nothing at all."""
+    import sys
+
+    from .._io import written
+
+    if written:
+        print(f"samplab: wrote {', '.join(written)}", file=sys.stderr)
+
+
 def check_folder(path, option):
     """ValueError unless ``path`` is a writable folder or one that can be made."""
     from .._io import check_output

@@ -75,6 +75,13 @@ def run_audit(args):
         raise ValueError(f"--trials must be >= 2 (independence needs two replicates), got {args.trials}")
     check_suffix(args.figure, FIGURE_SUFFIXES, "--figure")
     if files:
+        unused = [o for o, d in (("-n", "n"), ("--dim", "dim"), ("--trials", "trials"),
+                                 ("--seed", "seed")) if d in args._given]
+        if unused:
+            # `audit FILE --n 16` audited the file's own points as if 16 had been used
+            raise ValueError(f"{', '.join(unused)} {'does' if len(unused) == 1 else 'do'} not "
+                             "apply to point files, audited as read (n, d and the replicates "
+                             "are the files'); give them with a sampler")
         replicates = read_replicates(files)
         report = audit_points(replicates, name=", ".join(files))
     else:

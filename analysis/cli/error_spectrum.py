@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, add_format, add_progress, add_samplers,
                        add_scene, add_seed, add_spp, add_strategy, add_trials, check_suffix,
-                       chosen_samplers, chosen_scene, strategies)
+                       chosen_samplers, chosen_scene, strategies, tell_written)
 from .._io import dumps
 
 
@@ -56,4 +56,5 @@ def run_error_spectrum(args):
         from ..figures.plots import error_spectrum_figure
 
         error_spectrum_figure(result, args.output)
+        tell_written()
     return 0

@@ -5,7 +5,7 @@ from __future__ import annotations
 from .._io import dumps
 from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, HELP, add_format, add_n, add_progress,
                        add_samplers, add_seed, add_trials, check_points_memory, check_suffix,
-                       chosen_samplers, ints)
+                       chosen_samplers, ints, tell_written)
 
 
 def add_commands(commands):
@@ -78,6 +78,7 @@ def run_periodogram(args):
         with atomic_open(args.data, "wb", option="--data") as handle:
             np.savez(handle, periodogram=mean_p, r=r, radial=radial, anisotropy_db=decibels,
                      k_max=k_max, n=n, trials=args.trials)
+    tell_written()
     return 0
 
 

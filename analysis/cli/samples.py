@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import os
+
 from .._io import dumps
 from ._options import HELP, add_n, add_seed, check_points_memory
 
 FORMATS = ("csv", "json", "npy", "utk", "psa")
+# the format an -o suffix names when --format is not given (any other suffix: csv)
+SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".npy": "npy", ".utk": "utk", ".psa": "psa"}
 
 
 def add_commands(commands):
@@ -18,9 +22,9 @@ def add_commands(commands):
     samples.add_argument("--dim", type=int, default=None,
                          help="dimensions (default: the sampler's, 2 for most, 4 for grid4d)")
     add_seed(samples)
-    samples.add_argument("--format", choices=FORMATS, default="csv",
+    samples.add_argument("--format", choices=FORMATS, default=None,
                          help="csv (exact doubles), json, npy (needs -o), utk or psa "
-                         "(default: %(default)s)")
+                         "(default: by the suffix of -o, .csv .json .npy .utk .psa, else csv)")
     samples.add_argument("-o", "--output", default=None, help="file (default: stdout; npy needs -o)")
     samples.set_defaults(run=run_samples)
 
@@ -47,6 +51,16 @@ def run_samples(args):
     from .._io import atomic_open, write_text
 
     info = samplers.info(args.sampler)
+    suffix = os.path.splitext(args.output or "")[1].lower()
+    if suffix in (".png", ".svg", ".pdf", ".jpg", ".jpeg"):
+        # `-o pts.png` wrote csv text into a file every viewer refuses
+        raise ValueError(f"-o {args.output}: samples writes points ({', '.join(FORMATS)}), not "
+                         "a picture; `samplab periodogram SAMPLER -n N -o FIGURE` draws one")
+    if args.format is None:
+        args.format = SUFFIX_FORMATS.get(suffix, "csv")
+    elif SUFFIX_FORMATS.get(suffix, args.format) != args.format:
+        raise ValueError(f"-o {args.output} names {SUFFIX_FORMATS[suffix]}, --format says "
+                         f"{args.format}: give one")
     if args.format == "npy" and args.output in (None, "-"):
         raise ValueError("--format npy writes binary data and needs -o FILE")
     if args.seed < 0:

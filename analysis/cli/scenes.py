@@ -6,7 +6,7 @@ import time
 
 from ._options import (add_engine, add_progress, add_samplers, add_scene, add_seed, add_spp,
                        add_strategy, check_suffix, chosen_samplers, chosen_scene, deprecated,
-                       strategies)
+                       strategies, tell_written)
 from .._io import dumps
 
 # bytes a pixel costs, about twice what was measured (peak RSS): a 20000 x 20000 PNG
@@ -93,6 +93,7 @@ def run_render(args):
     image = render(scene, sampler, args.spp, strategy=strategy, rng=args.seed,
                    engine=args.engine, workers=args.workers)
     write_image(args.output, image, args.scale)
+    tell_written()
     return 0
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, add_engine, add_format, add_progress,
                        add_samplers, add_scene, add_seed, add_spp, add_strategy, add_trials,
                        check_suffix, chosen_samplers, chosen_scene, deprecated, names,
-                       strategies)
+                       strategies, tell_written)
 
 
 def add_case_options(parser):
@@ -87,6 +87,7 @@ def run_pareto(args):
     if args.data:
         with atomic_open(args.data, option="--data") as handle:
             handle.write(to_csv(result))
+    tell_written()
     return 0
 
 
@@ -102,4 +103,5 @@ def run_variance(args):
                                   workers=args.workers, progress=args.progress)
     variance_figure(mean, variance, adaptive_blur(mean, variance),
                     f"{args.scene}: {sampler}, {args.spp} spp, {args.trials} trials", args.output)
+    tell_written()
     return 0
