@@ -98,6 +98,8 @@ def explain(integrand, sampler_names, n, *, trials=256, k_max=None, rng=None, pr
     trials = samplers.check_int(trials, "trials", minimum=4)
     k_max = max(32, int(8 * np.sqrt(n))) if k_max is None else samplers.check_int(k_max, "k_max")
     function = get_integrand(integrand).function
+    for name in sampler_names:                # every name before the first sampler's work
+        samplers.info(name)
     root = rng if isinstance(rng, np.random.SeedSequence) else np.random.SeedSequence(rng)
     ks = np.arange(-k_max, k_max + 1)
     ring = np.floor(np.hypot(ks[:, None], ks[None, :])).astype(int).ravel()

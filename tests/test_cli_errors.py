@@ -41,6 +41,10 @@ def run(*args, cwd=None):
     (["discrepancy", "uniform", "-n", "4", "--seed", "-1"], "argument --seed: expected"),
     (["render", "--scene", "checker-front", "--seed", "-1", "-o", "{tmp}/r.png"],
      "argument --seed: expected"),
+    # validation before any work: the folder was made first; the bound replaced the image
+    (["figures", "-o", "{tmp}/new", "--samplers", "nosuch"], "unknown sampler 'nosuch'"),
+    (["reference", "--scene", "checker-front", "-o", "{tmp}/r.npy", "--bound", "{tmp}/r.npy"],
+     "name the same file"),
 ])
 def test_one_line_exit_2_no_file(tmp_path, args, message):
     args = [a.format(tmp=tmp_path) for a in args]
@@ -77,6 +81,18 @@ def test_a_table_too_big_is_refused_before_its_cases_are_checked(monkeypatch):
     for samplers in ("all", "uniform,jittered"):
         assert main(["table", "--scene", "checker-front", "--spp", "100000000",
                      "--samplers", samplers]) == 2
+
+
+def test_explain_checks_every_sampler_before_the_first_ones_work(monkeypatch):
+    """Issue 36: `explain --samplers uniform,nosuch` measured uniform, then refused nosuch."""
+    import analysis.explain
+    from analysis.cli import main
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("a sampler was measured before every name was checked")
+
+    monkeypatch.setattr(analysis.explain, "predicted_variance", no_work)
+    assert main(["explain", "--samplers", "uniform,nosuch"]) == 2
 
 
 def test_figures_only_keeps_the_other_rows_of_the_index(tmp_path):

@@ -263,9 +263,11 @@ OUTPUT_OPTIONS = (("-o", "output"), ("--data", "data"), ("--bound", "bound"), ("
 def check_outputs(args):
     """Every output an argument names (``-o``, ``--data``, ``--bound``, ``--figure``) can be
     written: checked before any work (`analysis._io.check_output`). ``figures -o`` is a
-    folder, made if missing."""
+    folder, made if missing. Two outputs naming one file are refused: the second would
+    replace the first (``reference -o r.npy --bound r.npy`` kept only the bound)."""
     from .._io import check_output
 
+    named = {}
     for option, name in OUTPUT_OPTIONS:
         path = getattr(args, name, None)
         if path is None:
@@ -274,6 +276,11 @@ def check_outputs(args):
             check_folder(path, option)
         else:
             check_output(path, option)
+        if path != "-":
+            same = named.setdefault(os.path.realpath(path), (option, path))
+            if same[0] != option:
+                raise ValueError(f"{same[0]} {same[1]!r} and {option} {path!r} name the same "
+                                 "file; the second would replace the first: give two files")
 
 
 def tell_written():

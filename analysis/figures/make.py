@@ -61,7 +61,7 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None, format="png"
     ``counts`` choose the gallery's columns and point counts (default: every per-pixel
     sampler at 16 and 256 points). ``workers`` processes draw whole figures at once
     (default: one per core); the figures do not depend on it."""
-    from samplers import check_int
+    from samplers import check_int, info
 
     from .style import FIGURE_FORMATS
 
@@ -77,11 +77,15 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None, format="png"
             raise ValueError(f"unknown figure {name!r}; valid names: {', '.join(FIGURES)}")
     if os.path.exists(out_dir) and not os.path.isdir(out_dir):
         raise ValueError(f"-o {out_dir!r} is a file; give a folder for the figures")
+    for name in samplers or ():               # bad input before the folder is made
+        info(name)
+    for count in counts or ():
+        check_int(count, "counts")
+    workers = min(os.cpu_count() or 1, len(names)) if workers is None else check_int(workers, "workers")
     if not os.path.isdir(out_dir):
         os.makedirs(out_dir)
     gallery_options = {"samplers_shown": samplers, "counts": tuple(counts or (16, 256))}
     paths = {name: os.path.join(out_dir, f"{name}.{format}") for name in names}
-    workers = min(os.cpu_count() or 1, len(names)) if workers is None else check_int(workers, "workers")
     bar = progress_bar(len(names), progress, label="samplab figures")
     try:
         if workers == 1:
