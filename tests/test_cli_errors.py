@@ -225,3 +225,18 @@ def test_audit_of_point_files_refuses_the_options_of_a_sampler(tmp_path):
     out = run("audit", *files, "--dim", "2", "--seed", "3")
     assert out.returncode == 2 and "--dim, --seed do not apply" in out.stderr
     assert run("audit", *files, "--format", "json").returncode == 0
+
+
+def test_help_says_the_defaults_the_docs_say():
+    """Issue 36: a required -n showed "default: auto", explore's --width no default, and
+    render's auto engine a threshold (2**20) the engine no longer used."""
+    from analysis.explore import DEFAULTS
+    from raytrace._compiled import NUMBA_MIN_RAYS
+
+    for command in ("samples", "periodogram", "discrepancy"):
+        text = " ".join(run(command, "--help").stdout.split())
+        assert "default" not in text.split("-n N, --n N")[1].split(" --")[0], command
+    width = " ".join(run("explore", "--help").stdout.split()).split("--width WIDTH")[-1]
+    assert f"(default: {DEFAULTS['resolution']})" in width.split("--port")[0]
+    engine = " ".join(run("render", "--help").stdout.split())
+    assert f"2**{NUMBA_MIN_RAYS.bit_length() - 1}" in engine

@@ -15,10 +15,14 @@ from .. import __version__
 
 
 class _Formatter(argparse.HelpFormatter):
-    """A default of None (the command chooses, as its description says) shows as auto."""
+    """A default of None (the command chooses, as its description says) shows as auto; a
+    required option shows none (``samples -n`` said "default: auto")."""
 
     def _expand_help(self, action):
-        if action.default is None:
+        if action.required and action.help and " (default: %(default)s)" in action.help:
+            action = copy.copy(action)
+            action.help = action.help.replace(" (default: %(default)s)", "")
+        elif action.default is None:
             action = copy.copy(action)
             action.default = "auto"
         return super()._expand_help(action)

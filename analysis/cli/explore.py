@@ -14,7 +14,8 @@ def add_commands(commands):
     add_seed(explore)
     add_trials(explore, 8)
     explore.add_argument("--width", type=int, default=64,
-                         help="render width in pixels: 32, 64, 128 or 256 (aspect kept)")
+                         help="render width in pixels: 32, 64, 128 or 256, the aspect kept "
+                         "(default: %(default)s)")
     explore.add_argument("--port", type=int, default=0, help="port (default: a free one)")
     explore.add_argument("--host", default="127.0.0.1",
                          help="address to listen on (default 127.0.0.1: this machine only)")
