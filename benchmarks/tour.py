@@ -1,10 +1,12 @@
 """Time every command of the README's tour and of docs/tutorial.md, read from the files
 themselves (issue 25: every one within 20 s on the project's 2-core machine).
 
-Each runs as written, in order, in one temporary folder that holds the inputs the
-commands name: the docs' scene folder, the tutorial's ``my-scene.toml`` (made by its own
-``cp`` line) and a ``my-sweep.toml`` (the example of docs/sweeps.md). tests/test_tour.py
-runs the same list and fails on a non-zero exit; this prints each command's seconds.
+Each runs as written, in order, in one empty temporary folder: every file a command
+reads, an earlier line made (``samplab scenes --show NAME > my-scene.toml``, ``samplab
+sweep --example > my-sweep.toml``), from the installed package alone, as a wheel user
+would (issue 36: the tour had read the repository's docs/scenes and raytrace/scenes).
+tests/test_tour.py runs the same list and fails on a non-zero exit; this prints each
+command's seconds.
 
     python benchmarks/tour.py [--only SUBSTRING]
 """
@@ -16,7 +18,6 @@ import os
 import platform
 import re
 import shlex
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -51,31 +52,26 @@ def tour_commands():
     return commands
 
 
-def prepare(folder):
-    """The inputs the commands name, in ``folder``."""
-    folder = Path(folder)
-    (folder / "docs").mkdir()
-    shutil.copytree(ROOT / "docs" / "scenes", folder / "docs" / "scenes")
-    (folder / "raytrace").symlink_to(ROOT / "raytrace")          # the tutorial's cp source
-    sweeps = (ROOT / "docs" / "sweeps.md").read_text()
-    example = re.findall(r"```toml\n(.*?)```", sweeps, re.S)[0]
-    (folder / "my-sweep.toml").write_text(example)
-    shutil.copy(ROOT / "raytrace" / "scenes" / "rect-defocus.toml", folder / "my-scene.toml")
-
-
 def argv(command):
-    """The argument list to run ``command`` with this interpreter's samplab."""
+    """(argument list, file its stdout goes to or None) to run ``command`` with this
+    interpreter's samplab; ``> FILE`` at the end is the shell's redirection."""
     words = shlex.split(command)
+    target = None
+    if len(words) > 2 and words[-2] == ">":
+        words, target = words[:-2], words[-1]
     if words[0] == "cp":
-        return words
-    return [sys.executable, "-m", "analysis.cli", *words[1:]]
+        return words, target
+    return [sys.executable, "-m", "analysis.cli", *words[1:]], target
 
 
 def run(command, folder, timeout=900):
     env = {**os.environ, "MPLBACKEND": "Agg"}
+    words, target = argv(command)
     start = time.perf_counter()
-    done = subprocess.run(argv(command), cwd=folder, capture_output=True, text=True,
+    done = subprocess.run(words, cwd=folder, capture_output=True, text=True,
                           timeout=timeout, env=env)
+    if target is not None:
+        Path(folder, target).write_text(done.stdout)
     return done, time.perf_counter() - start
 
 
@@ -97,7 +93,6 @@ def main():
     print(f"| source | command | seconds | within {TARGET_SECONDS:g} s |\n|---|---|---|---|")
     slow = 0
     with tempfile.TemporaryDirectory() as folder:
-        prepare(folder)
         for source, command in tour_commands():
             if options.only and options.only not in command:
                 continue

@@ -20,6 +20,24 @@ def test_scenes_lists_the_builtins():
     assert [line.split()[0] for line in out.stdout.splitlines()] == raytrace.builtin_scenes()
 
 
+def test_scenes_show_prints_a_builtin_scene_file_ready_to_save(tmp_path):
+    """Issue 36: a wheel user had no way to get a built-in scene's file to edit."""
+    from raytrace.scene import SCENE_DIR
+
+    for name in ("checker-front", "rect-defocus"):
+        out = run("scenes", "--show", name)
+        assert out.returncode == 0 and out.stdout == (SCENE_DIR / f"{name}.toml").read_text()
+        saved = tmp_path / f"mine-{name}.toml"
+        saved.write_text(out.stdout)
+        mine, builtin = raytrace.load_scene(saved), raytrace.load_scene(name)
+        assert mine.name == name and mine.camera == builtin.camera
+        assert np.array_equal(raytrace.render(mine, "jittered", 1, rng=0),
+                              raytrace.render(builtin, "jittered", 1, rng=0))
+    out = run("scenes", "--show", "checker-frnt")
+    assert out.returncode == 2 and out.stdout == "" and len(out.stderr.splitlines()) == 1
+    assert "--show 'checker-frnt': not a built-in scene; did you mean checker-front?" in out.stderr
+
+
 def test_render_npy_equals_the_api_and_png_is_written(tmp_path):
     out = run("render", "--scene", "motion", "--spp", "4", "--seed", "7", "-o", str(tmp_path / "m.npy"))
     assert out.returncode == 0, out.stderr

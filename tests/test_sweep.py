@@ -126,6 +126,25 @@ def test_an_over_large_scene_is_refused_before_any_work_as_table_refuses_it(tmp_
     assert sorted(p.name for p in tmp_path.iterdir()) == ["big.toml", "sweep.toml"]
 
 
+def test_the_example_sweep_is_the_docs_and_loads_in_an_empty_folder(tmp_path):
+    """Issue 36: the tour ran `samplab sweep my-sweep.toml`, a file nothing made."""
+    import re
+
+    out = subprocess.run([sys.executable, "-m", "analysis.cli", "sweep", "--example"],
+                         capture_output=True, text=True, cwd=tmp_path)
+    assert out.returncode == 0 and out.stderr == ""
+    docs = (ROOT / "docs" / "sweeps.md").read_text()
+    assert re.findall(r"```toml\n(.*?)```", docs, re.S)[0] == out.stdout
+    (tmp_path / "my-sweep.toml").write_text(out.stdout)
+    sweep = load_sweep(tmp_path / "my-sweep.toml")           # every target built in
+    assert len(sweep.cases) == 2 * 3 * 2 * 3 + 2 * 3 * 3 and sweep.trials == 8
+    for args, message in [(["sweep"], "name a sweep FILE (samplab sweep --example prints one"),
+                          (["sweep", "--example", "x.toml"], "--example prints an example")]:
+        out = subprocess.run([sys.executable, "-m", "analysis.cli", *args], capture_output=True,
+                             text=True, cwd=tmp_path)
+        assert out.returncode == 2 and message in out.stderr and out.stdout == "", out.stderr
+
+
 def test_an_interrupted_sweep_says_how_to_resume(tmp_path, monkeypatch, capsys):
     """It said "no output file was written" while the finished cases' parts were kept."""
     import analysis.studies.sweep as sweep_module

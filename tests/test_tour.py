@@ -1,6 +1,8 @@
 """The README's tour and the tutorial run as written (issue 25): read from the files
-themselves, so they cannot drift; each in order, in one folder with the inputs they name.
-Their times are `benchmarks/tour.py`'s to print, not this test's."""
+themselves, so they cannot drift; each in order, in one folder that starts empty, so
+every file a line reads comes from an earlier line and the installed package (issue
+36: a wheel user has no docs/scenes or raytrace/scenes to copy). Their times are
+`benchmarks/tour.py`'s to print, not this test's."""
 
 from __future__ import annotations
 
@@ -22,13 +24,13 @@ def test_the_tour_is_read_from_the_docs():
     assert sources == {"README.md", "docs/tutorial.md"}
     assert len(COMMANDS) >= 30
     assert any("samplab table" in c for _, c in COMMANDS if _ == "docs/tutorial.md")
+    # nothing read from the repository: the files named are made by the lines themselves
+    assert not [c for _, c in COMMANDS if "docs/" in c or "raytrace/" in c or c.startswith("cp ")]
 
 
 @pytest.fixture(scope="module")
 def folder(tmp_path_factory):
-    path = tmp_path_factory.mktemp("tour")
-    tour.prepare(path)
-    return path
+    return tmp_path_factory.mktemp("tour")               # empty: nothing copied in
 
 
 @pytest.mark.parametrize("source, command", COMMANDS, ids=[c for _, c in COMMANDS])

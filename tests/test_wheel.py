@@ -121,6 +121,8 @@ def test_the_installed_packages_come_from_the_wheel(installed, tmp_path):
     (["audit", "pmj02", "--n", "16"], "t-value"),
     (["figures", "-o", "figs", "--only", "gallery", "--quick"], ""),
     (["samplers"], "sobol-owen"),
+    (["scenes", "--show", "checker-front"], 'name = "checker-front"'),     # issue 36
+    (["sweep", "--example"], 'samplers = ["uniform", "jittered", "nrooks"]'),
 ])
 def test_the_console_script_runs_from_another_folder(installed, tmp_path, args, expect):
     venv, _ = installed

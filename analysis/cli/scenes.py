@@ -16,7 +16,10 @@ RENDER_BYTES, REFERENCE_BYTES = 32, 2048
 
 
 def add_commands(commands):
-    scenes = commands.add_parser("scenes", help="list the built-in scenes")
+    scenes = commands.add_parser("scenes", help="list the built-in scenes, or print one's file")
+    scenes.add_argument("--show", metavar="NAME", default=None,
+                        help="print the built-in scene's TOML file, ready to save and edit "
+                        "(samplab scenes --show rect-defocus > my-scene.toml)")
     scenes.set_defaults(run=run_scenes)
 
     ren = commands.add_parser("render", help="render a scene to PNG or .npy")
@@ -44,12 +47,31 @@ def add_commands(commands):
 def run_scenes(args):
     from raytrace import builtin_scenes, load_scene
 
+    if args.show is not None:
+        print(builtin_scene_text(args.show), end="")
+        return 0
     for name in builtin_scenes():
         scene = load_scene(name)
         cam = scene.camera
         lens = "pinhole" if cam.aperture_radius_mm == 0 else f"{cam.aperture} R={cam.aperture_radius_mm:g} mm"
         print(f"{name:<16} {scene.world.kind:<12} {cam.resolution[0]}x{cam.resolution[1]} {lens}")
     return 0
+
+
+def builtin_scene_text(name):
+    """The file of built-in scene ``name`` as shipped (package data, so a wheel user gets it
+    too; its comments kept); ValueError naming ``--show`` and the built-in scenes."""
+    import difflib
+
+    from raytrace import builtin_scenes
+    from raytrace.scene import SCENE_DIR
+
+    names = builtin_scenes()
+    if name not in names:
+        close = difflib.get_close_matches(name, names, n=1, cutoff=0.6)
+        hint = f"did you mean {close[0]}? " if close else ""
+        raise ValueError(f"--show {name!r}: not a built-in scene; {hint}built-in: {', '.join(names)}")
+    return (SCENE_DIR / f"{name}.toml").read_text(encoding="utf-8")
 
 
 MIN_PNG_WIDTH = 384      # a render narrower than this is a thumbnail on a slide

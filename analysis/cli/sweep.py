@@ -7,10 +7,29 @@ from pathlib import Path
 
 from ._options import add_progress, add_workers
 
+# what `samplab sweep --example` prints: docs/sweeps.md shows it (a test keeps the two the
+# same), every target built in, so it runs from an empty folder
+EXAMPLE = """\
+name = "boards"                  # optional; default: the file stem
+seed = 0                         # root seed (default 0)
+trials = 8                       # per case, >= 2 (default 8)
+output = "boards"                # relative to this file; .parquet or .csv, or no suffix:
+                                 # parquet when pyarrow is installed, else csv
+scenes = ["checker-front", "checker-tilted"]   # built-in names or scene files (relative
+                                 # to this file: "my-scene.toml"); and/or
+integrands = ["disk", "edge"]
+samplers = ["uniform", "jittered", "nrooks"]
+strategies = ["shuffled", "identity"]   # scenes only; default ["shuffled"]
+spp = [4, 16, 64]                # samples per pixel (scenes) or per estimate (integrands)
+"""
+
 
 def add_commands(commands):
     sw = commands.add_parser("sweep", help="run a sweep file (docs/sweeps.md) locally or on Dask")
-    sw.add_argument("file", help="the sweep description (TOML)")
+    sw.add_argument("file", nargs="?", default=None, help="the sweep description (TOML)")
+    sw.add_argument("--example", action="store_true",
+                    help="print an example sweep file to start from "
+                    "(samplab sweep --example > my-sweep.toml)")
     sw.add_argument("--executor", choices=("local", "dask"), default="local",
                     help="local: a process pool; dask: a dask.distributed cluster "
                     "(default: %(default)s)")
@@ -24,6 +43,14 @@ def add_commands(commands):
 def run_sweep_command(args):
     from ..studies.sweep import load_sweep, run_sweep, summary
 
+    if args.example:
+        if args.file is not None:
+            raise ValueError(f"--example prints an example sweep file; it takes no FILE "
+                             f"(got {args.file!r})")
+        print(EXAMPLE, end="")
+        return 0
+    if args.file is None:
+        raise ValueError("name a sweep FILE (samplab sweep --example prints one to start from)")
     if args.scheduler and args.executor != "dask":
         raise ValueError("--scheduler needs --executor dask")
     sweep = load_sweep(args.file)
