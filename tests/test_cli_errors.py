@@ -240,3 +240,14 @@ def test_help_says_the_defaults_the_docs_say():
     assert f"(default: {DEFAULTS['resolution']})" in width.split("--port")[0]
     engine = " ".join(run("render", "--help").stdout.split())
     assert f"2**{NUMBA_MIN_RAYS.bit_length() - 1}" in engine
+
+
+def test_a_reference_is_named_exact_only_when_it_is():
+    """Issue 36: checker-pinhole's reference, bounded at the horizon, said exact-checkerboard."""
+    from raytrace import load_scene, reference
+    from analysis.cli._options import with_resolution
+
+    for name in ("checker-pinhole", "checker-front", "rect-focus", "motion"):
+        ref = reference(with_resolution(load_scene(name), "12x8"))
+        assert ref.method.startswith("exact-") == ref.exact, (name, ref.method, ref.max_bound)
+    assert not reference(with_resolution(load_scene("checker-pinhole"), "12x8")).exact

@@ -90,7 +90,7 @@ def test_reference_takes_a_resolution_and_says_what_its_bound_is(tmp_path):
     assert out.returncode == 0, out.stderr
     line = json.loads(out.stdout)
     assert line["bound_kind"] == "deterministic" and line["confidence"] is None
-    assert 0 < line["bound"] <= 1e-3 and line["method"] == "exact-checkerboard"
+    assert 0 < line["bound"] <= 1e-3 and line["method"] == "bounded-checkerboard"
     assert np.load(tmp_path / "r.npy").shape == (16, 24)
     out = run("reference", "--scene", "slivers", "--resolution", "6x4", "-o", str(tmp_path / "s.npy"))
     line = json.loads(out.stdout)

@@ -182,7 +182,7 @@ def _report(ref, mean, se, misses):
 @given(checkerboards(lens=False))
 def test_pinhole_checkerboards_hold_their_bounds(data):
     ref = check_within_bound(data)
-    assert ref.method == "exact-checkerboard"
+    assert ref.method == ("exact-checkerboard" if ref.exact else "bounded-checkerboard")
     if "half_extent_m" in data["world"]:
         # a finite pinhole board is exact (but for a band of rounding width when the
         # plane passes within 1e-100 checks of the eye)

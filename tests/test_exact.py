@@ -42,7 +42,8 @@ def brute_force(scene, spp=1 << 14, repeats=12):
 def test_reference_agrees_with_brute_force_within_its_bound(name, method):
     scene = tiny(name)
     ref = reference(scene)
-    assert ref.method == method
+    # a bounded result is not named exact- (a pixel reaching the horizon is truncated)
+    assert ref.method == (method if ref.exact else method.replace("exact-", "bounded-"))
     mean, se = brute_force(scene)
     assert np.all(np.abs(ref.image - mean) <= ref.bound + 6 * se + 1e-12)
     assert ref.exact == (method != "sobol-estimate" and ref.max_bound == 0)

@@ -117,7 +117,7 @@ def test_the_installed_packages_come_from_the_wheel(installed, tmp_path):
 
 @pytest.mark.parametrize("args, expect", [
     (["scenes"], "checker-pinhole"),
-    (["reference", "--scene", "checker-pinhole", "-o", "ref.npy"], '"method": "exact-checkerboard"'),
+    (["reference", "--scene", "checker-pinhole", "-o", "ref.npy"], '"method": "bounded-checkerboard"'),
     (["audit", "pmj02", "--n", "16"], "t-value"),
     (["figures", "-o", "figs", "--only", "gallery", "--quick"], ""),
     (["samplers"], "sobol-owen"),

@@ -114,7 +114,14 @@ def checkerboard_pinhole(camera, world, pair_budget=None, target=TARGET_BOUND, c
         bound[far] = spread * np.minimum(far_error, area_far[far]) / area_pixel
         bound = np.where(bound > 0, bound + 1e-12, 0.0)
     bound = bound.reshape(shape)
-    return Reference(image, bound, bool(np.all(bound == 0)), "exact-checkerboard")
+    return _bounded_or_exact(image, bound)
+
+
+def _bounded_or_exact(image, bound):
+    """A Reference named for what it is: pixels reaching the horizon are truncated and
+    bounded, and such a result was still called "exact-checkerboard"."""
+    exact = bool(np.all(bound == 0))
+    return Reference(image, bound, exact, "exact-checkerboard" if exact else "bounded-checkerboard")
 
 
 def _eye_on_plane(camera, board, distance):
@@ -177,8 +184,7 @@ def _eye_on_plane(camera, board, distance):
                 poly, count = clip_convex(poly, count, normal, -sign * d1 * (axis @ camera.w))
             total += _foot_value(foot, sign_a, sign_b) * polygon_area(poly, count)
     shape = (camera.rows, camera.columns)
-    return Reference((total / area_pixel).reshape(shape), bound.reshape(shape),
-                     bool(np.all(bound == 0)), "exact-checkerboard")
+    return _bounded_or_exact((total / area_pixel).reshape(shape), bound.reshape(shape))
 
 
 def _foot_value(board, sign_a, sign_b):
