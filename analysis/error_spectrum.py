@@ -48,7 +48,8 @@ def low_frequency_power(spectrum):
     rows, columns = spectrum.shape
     radius = np.hypot(np.fft.fftfreq(columns)[None, :], np.fft.fftfreq(rows)[:, None])
     low = (radius > 0) & (radius < LOW_FREQUENCY)
-    return float(spectrum[low].mean())
+    # an image under 9 pixels a side has no such frequency: NaN, without numpy's warning
+    return float(spectrum[low].mean()) if low.any() else float("nan")
 
 
 def error_spectrum(scene, sampler_names, spp, trials=8, *, rng=None, strategy="shuffled",

@@ -64,9 +64,15 @@ def error_metrics(images, reference):
         "bias": float(per_trial_bias.mean()),
         "bias_se": float(per_trial_bias.std(ddof=1) / math.sqrt(trials)),
         "variance": float(errors.var(axis=0, ddof=1).mean()),
-        "error_autocorr": float(np.nanmean([lag1_autocorrelation(e) for e in errors]))
-        if np.any(errors != 0) else math.nan,
+        "error_autocorr": _defined_mean([lag1_autocorrelation(e) for e in errors]),
     }
+
+
+def _defined_mean(values):
+    """The mean of the values that are not NaN; NaN when none is (a 1 x 1 image, or errors
+    all zero, have no lag-1 autocorrelation), without numpy's "Mean of empty slice"."""
+    defined = [v for v in values if not math.isnan(v)]
+    return float(np.mean(defined)) if defined else math.nan
 
 
 def pixel_lens_correlation(samples):

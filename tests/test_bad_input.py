@@ -200,3 +200,20 @@ def test_a_binary_or_latin1_scene_file_is_named(tmp_path, content):
     refused(samplab("reference", "--scene", str(path), "-o", str(tmp_path / "r.npy")),
             repr(str(path)), "not a UTF-8 text file")
     assert [p.name for p in tmp_path.iterdir()] == ["s.toml"]
+
+
+@pytest.mark.parametrize("command", [
+    ["table", "--samplers", "uniform", "--trials", "2"],
+    ["error-spectrum", "--samplers", "uniform", "--trials", "2", "--format", "json"],
+])
+def test_a_one_pixel_scene_gives_no_numpy_warning(command):
+    """Issue 36: "RuntimeWarning: Mean of empty slice" (the error autocorrelation of one
+    pixel, the low frequencies of a 1 x 1 spectrum)."""
+    import os
+
+    env = dict(os.environ, PYTHONWARNINGS="error::RuntimeWarning")
+    out = subprocess.run([sys.executable, "-m", "analysis.cli", *command, "--scene", "checker-front",
+                          "--resolution", "1x1"], capture_output=True, text=True, timeout=300, env=env)
+    assert out.returncode == 0 and "Warning" not in out.stderr, out.stderr[-800:]
+    if "--format" in command:
+        assert strict_json(out.stdout)["samplers"]["uniform"]["low_frequency_power"] is None
