@@ -1,11 +1,49 @@
 """The lecture notebooks run top to bottom (small sizes) and are stored without outputs."""
 
 import json
+import re
 from pathlib import Path
 
 import pytest
 
 NOTEBOOKS = sorted((Path(__file__).parents[1] / "notebooks").glob("*.ipynb"))
+URL = re.compile(r"https?://[^\s\"'\\)<>]+")
+# the URLs Panel's notebook loader fetches scripts, style sheets and modules from
+LOADER = re.compile(r"(?:js_urls|css_urls|js_modules)\s*=\s*\[([^\]]*)\]")
+
+
+def fetched_urls(book):
+    """The network addresses the outputs of ``book`` load from: in the loader's lists,
+    and anywhere in an HTML output (its embedded page names its style sheets) but in a
+    ``//`` comment line. The inlined bundles' own code names URLs of features the page
+    never asks for (MathJax, an icon font), so the JavaScript is read in the lists only."""
+    found = set()
+    for cell in book.cells:
+        for out in cell.get("outputs", []):
+            for kind, data in out.get("data", {}).items():
+                text = data if isinstance(data, str) else json.dumps(data)
+                if kind == "text/html":
+                    code = [line for line in text.splitlines() if not line.strip().startswith("//")]
+                    found |= set(URL.findall("\n".join(code)))
+                else:
+                    for listed in LOADER.findall(text):
+                        found |= set(URL.findall(listed))
+    return found
+
+
+def test_fetched_urls_finds_what_a_cdn_page_loads():
+    """The scan of the explorer notebook's outputs, on what pn.extension() wrote there."""
+    import nbformat
+
+    cell = nbformat.v4.new_code_cell("")
+    cell.outputs = [nbformat.v4.new_output("display_data", {
+        "application/javascript": 'const js_urls = ["https://cdn.bokeh.org/bokeh/b.js"];\n'
+                                  'const css_urls = [];\nt.src="https://cdn.jsdelivr.net/m.js"',
+        "text/html": '<script>\n  // see: https://jupyterlab.readthedocs.io/x\n'
+                     '{"attributes":{"url":"https://cdn.holoviz.org/panel/default.css"}}</script>'})]
+    book = nbformat.v4.new_notebook(cells=[cell])
+    assert fetched_urls(book) == {"https://cdn.bokeh.org/bokeh/b.js",
+                                  "https://cdn.holoviz.org/panel/default.css"}
 
 
 def test_there_are_six_lecture_notebooks():
@@ -41,6 +79,8 @@ def test_runs_top_to_bottom(path, monkeypatch):
     if path.stem == "06-explore":                         # the page itself, as Panel shows it
         kinds = {kind for out in book.cells[1].outputs for kind in out.get("data", {})}
         assert any("holoviews" in kind or kind == "text/html" for kind in kinds), kinds
+        # offline (issue 36): Bokeh and Panel inline, not from cdn.bokeh.org / cdn.holoviz.org
+        assert fetched_urls(book) == set(), sorted(fetched_urls(book))[:5]
     if path.stem == "03-pixel-and-lens":
         kinds = {kind for c in book.cells for out in c.get("outputs", []) for kind in out.get("data", {})}
         assert "image/gif" in kinds                       # the focus sweep itself

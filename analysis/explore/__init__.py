@@ -1,7 +1,8 @@
 """The lecture in a browser: two samplers side by side on one scene (`samplab explore`).
 
-`app` is the page as a Panel layout (a notebook shows it as it is); `serve` serves it
-on a local port, every asset from the local server (no CDN). Needs the ``[explore]``
+`app` is the page as a Panel layout (a notebook shows it as it is, its JavaScript inline
+in the output); `serve` serves it on a local port, every asset from the local server: no
+CDN either way, so both work offline. Needs the ``[explore]``
 extra (Panel, on Bokeh): ``pip install 'samplab[explore]'`` or ``make explore``.
 The numbers on the page are the library's (`compute_side`, `what_changed`).
 """
@@ -33,7 +34,13 @@ def app(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolutio
     >>> page                                                      # doctest: +SKIP
     """
     pn = _panel()
-    pn.extension()
+    doc = pn.state.curdoc
+    if doc is not None and doc.session_context is not None:
+        pn.extension()                   # served: every asset from the local server
+    else:
+        # a notebook: Bokeh's and Panel's JavaScript and CSS inline in the output, not
+        # from the public CDNs that pn.extension() names (blank offline, issue 36)
+        pn.extension(inline=True)
     from ._page import build
 
     return build(scene, samplers, spp, strategy, seed, resolution, trials)
