@@ -175,8 +175,8 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
     latest = [0]
 
     def prepare(request):
-        """The request checked before any work, as `samplab table` checks it, and the
-        page's notes on it (quick: scene files, case and memory checks)."""
+        """The request checked before any work, as `samplab table` checks it (scene
+        file, typed numbers, cases, memory), and the page's notes on it."""
         request = check_request(request)
         scene_ = scene_at(request["scene"], request["resolution"])
         names = check_sides(scene_, (request["left"], request["right"]), request["spp"],
@@ -210,21 +210,23 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
                 status.object = (f'<span class="samplab-error" data-request="{mine}" '
                                  f'style="color:#b00">{html.escape(message)}</span>')
 
-        try:
-            request, scene_, names, notes = prepare(request)
-        except (ValueError, TypeError, OSError) as exc:
-            return failed(exc)                 # the old results stay, no longer marked done
-        note = "".join(f"; {html.escape(n)}" for n in notes)
-        status.object = (f'<span class="samplab-status" data-request="{mine}">computing...'
-                         f'{note}</span>')
+        status.object = f'<span class="samplab-status" data-request="{mine}">computing...</span>'
         loop = asyncio.get_running_loop()
         try:
+            # the checks too off the event loop (a case check draws a pixel's samples:
+            # seconds at 10**7 spp); an older request yields the thread within ms
+            request, scene_, names, notes = await loop.run_in_executor(_executor, prepare, request)
+            if latest[0] != mine:
+                return
+            if notes:
+                status.object = (f'<span class="samplab-status" data-request="{mine}">computing...'
+                                 + "".join(f"; {html.escape(n)}" for n in notes) + "</span>")
             sides, uniform = await loop.run_in_executor(_executor, compute, request, scene_,
                                                         names, mine)
         except Cancelled:
             return
         except (ValueError, TypeError, OSError) as exc:
-            return failed(exc)
+            return failed(exc)                 # the old results stay, no longer marked done
         if latest[0] != mine:
             return                                       # a newer request replaced this one
 
