@@ -214,7 +214,7 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
         loop = asyncio.get_running_loop()
         try:
             # the checks too off the event loop (a case check draws a pixel's samples:
-            # seconds at 10**7 spp); an older request yields the thread within ms
+            # 0.7-1.1 s at 10**7 spp); an older request yields the thread within ms
             request, scene_, names, notes = await loop.run_in_executor(_executor, prepare, request)
             if latest[0] != mine:
                 return
