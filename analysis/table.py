@@ -304,7 +304,7 @@ def case_row(scene, sampler, spp, strategy="shuffled", trials=DEFAULT_TRIALS, *,
 
 def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFAULT_TRIALS,
                 *, seed=0, strategies=("shuffled",), workers=None, adaptive_blur=False,
-                adaptive=(), budget=None, progress=None, engine="auto"):
+                adaptive=(), budget=None, progress=None, engine="auto", on_plan=None):
     """Run every (sampler, spp, strategy) case ``trials`` times against the exact reference.
 
     Parameters
@@ -335,6 +335,9 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
         The one engine of every render (`analysis.timing.table_engine`): 'auto' is the
         compiled kernels wherever the world is analytic and numba imports, numpy for a
         table with adaptive rows.
+    on_plan : callable, optional
+        Called with the `TablePlan`, every input checked, before any render (the command
+        line says how long a table of minutes will take).
 
     Returns
     -------
@@ -360,6 +363,8 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
 
     plan = plan_table(scene, samplers, spps, trials, seed=seed, strategies=strategies,
                       workers=workers, adaptive=adaptive, budget=budget, engine=engine)
+    if on_plan is not None:
+        on_plan(plan)
     scene, names, spps, trials, budget = plan.scene, plan.names, plan.spps, plan.trials, plan.budget
     reference = raytrace.reference(scene)
     results = run_plan(plan, progress)

@@ -251,3 +251,28 @@ def test_a_reference_is_named_exact_only_when_it_is():
         ref = reference(with_resolution(load_scene(name), "12x8"))
         assert ref.method.startswith("exact-") == ref.exact, (name, ref.method, ref.max_bound)
     assert not reference(with_resolution(load_scene("checker-pinhole"), "12x8")).exact
+
+
+@pytest.mark.parametrize("args, words", [
+    (["table", "--scene", "checker-front", "--samplers", "uniform", "--trials", "20000"],
+     "20000 renders: about"),
+    (["discrepancy", "uniform", "-n", "4000000", "--trials", "2"], "2 patterns of 4000000 points: about"),
+    (["periodogram", "uniform", "-n", "65536", "-o", "{tmp}/p.png"], "64 periodograms of 65536 points"),
+])
+def test_a_run_of_minutes_says_how_long_before_it_starts(tmp_path, args, words):
+    """Issue 36: these ran for minutes (hours at 10**6 points) without a word."""
+    import os
+    import select
+    import signal
+
+    proc = subprocess.Popen([sys.executable, "-m", "analysis.cli", *[a.format(tmp=tmp_path) for a in args]],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)
+    try:
+        ready, _, _ = select.select([proc.stderr], [], [], 60)
+        line = proc.stderr.readline() if ready else ""
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)          # the run itself is not the test
+        proc.wait()
+        proc.stderr.close()
+    assert words in line and "here; Ctrl-C stops it" in line, line

@@ -283,6 +283,24 @@ def check_outputs(args):
                                  "file; the second would replace the first: give two files")
 
 
+# a run estimated longer than this says so on stderr before it starts (Ctrl-C stops it)
+LONG_RUN_S = 60
+
+
+def tell_duration(seconds, what):
+    """``samplab: WHAT: about 23 min here; Ctrl-C stops it`` on stderr when ``seconds`` is
+    above `LONG_RUN_S`: a run of minutes or hours started silently (or with a bar only
+    on a terminal)."""
+    import sys
+
+    if seconds > LONG_RUN_S:
+        value, unit = min(((seconds / s, u) for s, u in ((1, "s"), (60, "min"), (3600, "h"),
+                                                        (86400, "days")) if seconds >= 2 * s),
+                          key=lambda pair: pair[0])
+        print(f"samplab: {what}: about {value:.0f} {unit} here; Ctrl-C stops it",
+              file=sys.stderr, flush=True)
+
+
 def tell_written():
     """``samplab: wrote PATH[, PATH]`` on stderr, as `figures` says where its files went: a
     command whose only output is a file printed nothing at all."""

@@ -5,7 +5,14 @@ from __future__ import annotations
 from .._io import dumps
 from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, HELP, add_format, add_n, add_progress,
                        add_samplers, add_seed, add_trials, check_points_memory, check_suffix,
-                       chosen_samplers, ints, tell_written)
+                       chosen_samplers, ints, tell_duration, tell_written)
+
+
+# seconds of the work, measured on 2 busy cores, for the stderr line before a run of
+# minutes: a 2D pattern's discrepancies about 2.3e-8 n log2(n)^2 (9 s at 10**6 points, the
+# exact star discrepancy's O(n log^2 n)); a periodogram 8e-11 per point and frequency,
+# n (2 k_max + 1)^2 a pattern (5.3 s at 65536 points, k_max 512)
+DISCREPANCY_S, PERIODOGRAM_S = 2.3e-8, 8e-11
 
 
 def add_commands(commands):
@@ -64,6 +71,9 @@ def run_periodogram(args):
     k_max = args.k_max if args.k_max is not None else max(16, int(2 * np.sqrt(n)))
     dim = max(info.default_dim, max(dims) + 1)
     check_points_memory(n, dim, args.trials)
+    info.check_spp(n, "-n")
+    tell_duration(PERIODOGRAM_S * args.trials * n * (2 * k_max + 1) ** 2,
+                  f"{args.trials} periodograms of {n} points to k_max = {k_max}")
     root = np.random.SeedSequence(args.seed)
     pattern_seed, mean_seed = root.spawn(2)
     mean_p = mean_periodogram(args.sampler, n, args.trials, k_max, rng=mean_seed, dims=dims, dim=dim)
@@ -101,6 +111,11 @@ def run_discrepancy(args):
         note = left_out_note(args.n, dim)
         if note:
             print(f"samplab: {note}", file=sys.stderr)
+    for info in infos:
+        info.check_spp(args.n, "-n")
+    flat = sum(dim <= 2 for dim in dims)       # beyond 2D the quadratic sums are capped
+    tell_duration(DISCREPANCY_S * flat * trials * args.n * np.log2(max(args.n, 2)) ** 2,
+                  f"{flat * trials} patterns of {args.n} points")
     results = []
     for name, info, dim, seed in zip(chosen, infos, dims, np.random.SeedSequence(args.seed).spawn(len(chosen))):
         # one sampler alone keeps the seed it always had, so its numbers do not move

@@ -5,7 +5,7 @@ from __future__ import annotations
 from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, add_engine, add_format, add_progress,
                        add_samplers, add_scene, add_seed, add_spp, add_strategy, add_trials,
                        check_suffix, chosen_samplers, chosen_scene, deprecated, names,
-                       strategies, tell_written)
+                       strategies, tell_duration, tell_written)
 
 
 def add_case_options(parser):
@@ -53,16 +53,28 @@ def add_commands(commands):
     var.set_defaults(run=run_variance)
 
 
+# a trial's cost, measured (checker-tilted, numba, 2 workers on 2 busy cores): about
+# 10 ms of CPU whatever its size (a short render is timed again until 10 ms are timed)
+# and 20 ns a ray; for the one stderr line of a table of minutes
+TRIAL_S, RAY_S = 0.01, 2e-8
+
+
 def _table(args, spps, adaptive_blur=False):
     from ..table import error_table
 
     adaptive = names(getattr(args, "adaptive", None), "--adaptive") or ()
     chosen = None if args.samplers == "all" else names(args.samplers, "--samplers")
+
+    def tell(plan):                           # every input checked, no render yet
+        pixels = plan.scene.camera.resolution[0] * plan.scene.camera.resolution[1]
+        seconds = sum(plan.trials * (TRIAL_S + RAY_S * pixels * spp) for _, spp, _ in plan.cases)
+        tell_duration(seconds / plan.workers, f"{len(plan.jobs)} renders")
+
     return error_table(chosen_scene(args), chosen, spps, args.trials, seed=args.seed,
                        strategies=strategies(args), workers=args.workers,
                        adaptive_blur=adaptive_blur, adaptive=adaptive,
                        budget=getattr(args, "budget", None), progress=args.progress,
-                       engine=args.engine)
+                       engine=args.engine, on_plan=tell)
 
 
 def run_table(args):
