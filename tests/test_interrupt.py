@@ -55,6 +55,22 @@ def test_an_interrupted_sweep_prints_one_line_and_no_worker_traceback(tmp_path):
     assert not (tmp_path / "out.csv").exists()
 
 
+def test_an_interrupted_dask_sweep_prints_one_line_too(tmp_path):
+    """Issue 36: on Dask each worker printed its KeyboardInterrupt traceback and a warning
+    per cancelled case before the line."""
+    import pytest
+
+    pytest.importorskip("distributed")
+    (tmp_path / "s.toml").write_text(SWEEP.format(output="out.csv").replace("trials = 4", "trials = 200"))
+    parts = tmp_path / "out.csv.parts"
+    code, _, err = interrupt_when(["sweep", "s.toml", "--executor", "dask", "--workers", "2",
+                                   "--no-progress"],
+                                  lambda: parts.is_dir() and any(parts.glob("case-*.csv")), tmp_path)
+    assert code == 130
+    lines = [line for line in err.strip().splitlines() if not line.startswith("dask dashboard:")]
+    assert len(lines) == 1 and "--resume" in lines[0], err
+
+
 def test_an_interrupted_figures_run_names_what_it_wrote(tmp_path):
     out = tmp_path / "figs"
     code, _, err = interrupt_when(["figures", "-o", str(out), "--quick", "--no-progress"],

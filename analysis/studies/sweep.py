@@ -263,6 +263,13 @@ def _indexed_case(case, seed, trials, base_dir):
     return case.index, run_case(case, seed, trials, base_dir)
 
 
+def _quiet_cancellations():
+    """On a dask worker: its cancelled tasks are not worth a line each."""
+    import logging
+
+    logging.getLogger("distributed.worker.state_machine").setLevel(logging.ERROR)
+
+
 def _run_dask(sweep, todo, parts, workers, scheduler, bar, base, log):
     try:
         from distributed import Client, LocalCluster, as_completed
@@ -272,8 +279,17 @@ def _run_dask(sweep, todo, parts, workers, scheduler, bar, base, log):
     if scheduler is None:
         from .._pool import pool_size
 
-        cluster = LocalCluster(n_workers=pool_size(workers or os.cpu_count() or 1, len(todo)),
-                               threads_per_worker=1, processes=True, dashboard_address=":0")
+        import signal
+
+        # the workers start with SIGINT ignored (inherited), as the local pool's do: on
+        # Ctrl-C the parent alone is told and closes them, where each had printed its
+        # KeyboardInterrupt traceback and its cancelled tasks' warnings
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            cluster = LocalCluster(n_workers=pool_size(workers or os.cpu_count() or 1, len(todo)),
+                                   threads_per_worker=1, processes=True, dashboard_address=":0")
+        finally:
+            signal.signal(signal.SIGINT, previous)
     client = Client(scheduler or cluster)
     try:
         if log is not None and client.dashboard_link:
@@ -287,6 +303,11 @@ def _run_dask(sweep, todo, parts, workers, scheduler, bar, base, log):
             if not _part_path(parts, case.index).exists():
                 _write_part(parts, case.index, future.result())
             bar.update()
+    except KeyboardInterrupt:
+        # closing cancels the running cases, and each worker logged that as a WARNING
+        if cluster is not None:                  # a user's scheduler's workers are theirs
+            client.run(_quiet_cancellations)
+        raise
     finally:
         client.close()
         if cluster is not None:
