@@ -11,6 +11,7 @@ import numpy as np
 from samplers import as_generator, check_int, check_memory, resolve
 
 from ._cancel import stop_check
+from ._compile_note import tell_if_compiling
 from ._compiled import NUMBA_MIN_RAYS, choose_engine, kernel_tracer, kernels_loaded, stream_plan
 from .camera import ThinLensCamera
 from .samples import camera_samples, check_screen_strategy, sample_groups
@@ -153,6 +154,7 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     wanted = (np.arange(y0, y1)[:, None] * columns + np.arange(x0, x1)[None, :]).ravel()
     kernel = None
     if choose_engine(engine, world, len(wanted) * spp) == "numba":
+        tell_if_compiling()                   # a cold cache: tens of seconds, once
         kernel = kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed, plan, key)
     image = np.empty(total)
     if plan is not None:

@@ -276,3 +276,43 @@ def test_a_run_of_minutes_says_how_long_before_it_starts(tmp_path, args, words):
         proc.wait()
         proc.stderr.close()
     assert words in line and "here; Ctrl-C stops it" in line, line
+
+
+def test_a_cold_kernel_cache_is_named_before_the_compile(monkeypatch, capsys):
+    """Issue 36: the first table after an install sat silent for ~30 s while numba
+    compiled; once a process, a note on stderr says so (cached kernels: no note)."""
+    import dataclasses
+    import logging
+    import os
+
+    import sys
+
+    import raytrace._compile_note as note
+    import raytrace._compiled
+    from analysis.cli import _tell_library_notes
+    from raytrace import load_scene, render
+
+    calls = []
+    monkeypatch.setattr(sys.modules["raytrace.render"], "tell_if_compiling", lambda: calls.append(1))
+    scene = load_scene("checker-front")
+    one = dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=(1, 1)))
+    render(one, "uniform", 1, engine="numpy")
+    render(one, "uniform", 1, engine="numba")
+    assert calls == [1]                       # asked on the compiled path only
+
+    monkeypatch.setattr(raytrace._compiled, "kernels_loaded", lambda: False)
+    logger = logging.getLogger("raytrace")
+    real = os.path.exists
+    _tell_library_notes()
+    try:
+        for cold in (False, True):
+            monkeypatch.setattr(note, "_told", [])
+            monkeypatch.setattr(os.path, "exists",
+                                lambda p, cold=cold: not cold if str(p).endswith(".nbi") else real(p))
+            note.tell_if_compiling()
+            note.tell_if_compiling()
+            said = capsys.readouterr().err
+            assert said == ("samplab: compiling the kernels (first use only, ~30 s)\n" if cold else "")
+    finally:
+        for handler in [h for h in logger.handlers if getattr(h, "samplab", False)]:
+            logger.removeHandler(handler)

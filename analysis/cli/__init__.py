@@ -75,6 +75,20 @@ def _build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _tell_library_notes():
+    """The library's INFO notes (raytrace: the kernels compiling on first use) as
+    ``samplab: ...`` lines on stderr, one handler however often `main` runs."""
+    import logging
+
+    logger = logging.getLogger("raytrace")
+    if not any(getattr(h, "samplab", False) for h in logger.handlers):
+        handler = logging.StreamHandler(sys.stderr)
+        handler.setFormatter(logging.Formatter("samplab: %(message)s"))
+        handler.samplab = True
+        logger.addHandler(handler)
+        logger.setLevel(logging.INFO)
+
+
 def main(argv=None) -> int:
     """Run ``samplab`` with ``argv`` (default: ``sys.argv[1:]``); return the exit code."""
     from ._options import check_outputs, single_counts
@@ -87,6 +101,7 @@ def main(argv=None) -> int:
             return 2
         single_counts(args)
         check_outputs(args)                  # before any work: a bad -o loses nothing
+        _tell_library_notes()
         return args.run(args) or 0
     except UsageError as exc:
         print(exc, file=sys.stderr)
