@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 
@@ -316,3 +317,37 @@ def test_a_cold_kernel_cache_is_named_before_the_compile(monkeypatch, capsys):
     finally:
         for handler in [h for h in logger.handlers if getattr(h, "samplab", False)]:
             logger.removeHandler(handler)
+
+
+def test_figures_label_their_lines_and_keep_legends_and_titles_readable(tmp_path, monkeypatch):
+    """Issue 36: coverage's 95 % line had no label and its legend drew the dashed controls
+    solid, over the curves; periodogram colour bars had no label; the error spectrum's
+    title ran off the figure and its legend covered the low frequencies; nrooks-shuffle's
+    title was one line wider than the figure."""
+    import json as json_module
+
+    import analysis.figures.lecture as lecture
+    import analysis.figures.plots as plots
+
+    drawn = []
+    monkeypatch.setattr(plots, "save", lambda fig, path: drawn.append(fig))
+    monkeypatch.setattr(lecture, "save", lambda fig, path: drawn.append(fig))
+    assert run("coverage", "--per-interval", "2,4", "--intervals", "8", "--trials", "4", "--spp", "2",
+               "--resolution", "4x3", "-o", str(tmp_path / "c.png"), "--data",
+               str(tmp_path / "c.json")).returncode == 0
+    plots.coverage_figure(json_module.loads((tmp_path / "c.json").read_text()), "unused.png")
+    legend = drawn[-1].axes[1].get_legend()
+    entries = {t.get_text(): h for t, h in zip(legend.get_texts(), legend.legend_handles)}
+    assert "nominal 95%" in entries and entries["shared-scramble"].get_linestyle() == "--"
+    assert legend.get_bbox_to_anchor().x0 > drawn[-1].axes[1].get_window_extent().x1 - 1
+    plots.periodogram_figure(np.random.default_rng(0).random((16, 2)), np.ones((9, 9)), "t",
+                             "unused.png")
+    assert "mean power" in drawn[-1].axes[-1].get_ylabel()             # the colour bar
+    result = {"scene": "s", "spp": 4, "trials": 2, "samplers": {"uniform": {
+        "radial": {"frequency": [0.1, 0.2], "power": [1.0, 1.1]}, "low_frequency_power": 1.0,
+        "low_frequency_power_se": 0.1, "rmse": 0.1}}}
+    plots.error_spectrum_figure(result, "unused.png")
+    assert "\n" in drawn[-1].axes[0].get_title() and drawn[-1].legends
+    assert drawn[-1].axes[0].get_legend() is None
+    lecture.nrooks_shuffle("unused.png", quick=True)
+    assert "\n" in drawn[-1].get_suptitle()

@@ -101,7 +101,7 @@ def nrooks_shuffle(path, quick, workers=None):
         ax.set(xlim=(0, 1), ylim=(0, 1), aspect="equal", xlabel="pixel x within the pixel",
                ylabel="lens u", title=f"{pairing} pairing: r = {r:.2f}")
     fig.suptitle("N-rooks pixel and lens samples of renders of rect-defocus (16 spp, their first "
-                 "40 pixels): pairing index k with k puts every sample on the diagonal")
+                 "40 pixels):\npairing index k with k puts every sample on the diagonal")
     save(fig, path)
 
 

@@ -34,7 +34,7 @@ def periodogram_figure(pattern, mean_p, title, path, dims=(0, 1), strata=None):
     axes[1].set(title="mean periodogram (DC masked)", xlabel=f"$k$ along dimension {dims[0]}",
                 ylabel=f"$k$ along dimension {dims[1]}")
     axes[1].grid(False)
-    fig.colorbar(img, ax=axes[1], shrink=0.8)
+    fig.colorbar(img, ax=axes[1], shrink=0.8, label="mean power (1: white noise)")
     r, power = radial_average(mean_p)
     axes[2].plot(r[1:], power[1:], "o-", ms=3)
     axes[2].axhline(1.0, color="grey", ls="--", label="white noise")
@@ -173,7 +173,7 @@ def audit_figure(replicates, report, path):
     axes[2].set(title=f"mean periodogram of {i},{j} over {len(replicates)} replicates",
                 xlabel=f"$k$ along dimension {i}", ylabel=f"$k$ along dimension {j}")
     axes[2].grid(False)
-    fig.colorbar(img, ax=axes[2], shrink=0.8)
+    fig.colorbar(img, ax=axes[2], shrink=0.8, label="mean power (1: white noise)")
     failed = [c["claim"] for c in report["claims"] if c["holds"] is False]
     fig.suptitle(f"audit of {report['sampler']}, n = {n}, {dim}D: "
                  + ("every claim holds" if not failed else "fails: " + ", ".join(failed)))
@@ -213,7 +213,7 @@ def error_spectrum_figure(result, path):
     from ..error_spectrum import LOW_FREQUENCY
 
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(8, 5), layout="constrained")
+    fig, ax = plt.subplots(figsize=(8, 6.4), layout="constrained")
     for name, v in result["samplers"].items():
         ax.plot(v["radial"]["frequency"], v["radial"]["power"], "o-", ms=3,
                 label=f"{name}: low-frequency power {v['low_frequency_power']:.2f} "
@@ -223,9 +223,10 @@ def error_spectrum_figure(result, path):
                label=f"low-frequency band (below {LOW_FREQUENCY:g} cycles per pixel): its mean "
                "is the low-frequency power")
     ax.set(xlabel="radial frequency (cycles per pixel; Nyquist 0.5)", ylabel="normalised error power",
-           title=f"error spectrum, {result['scene']}, {result['spp']} spp: each curve the mean "
+           title=f"error spectrum, {result['scene']}, {result['spp']} spp\neach curve the mean "
            f"of {result['trials']} renders' spectra")
-    ax.legend(fontsize=9)
+    # under the chart: inside, it covered the low frequencies, where the samplers differ
+    fig.legend(loc="outside lower center", fontsize=9)
     save(fig, path)
 
 
@@ -246,20 +247,27 @@ def coverage_figure(result, path):
                  f"scene {part['name']}, {part['spp']} spp, {part['pixels']} pixels x "
                  f"{part['trials']} renders")
         for ax, method, label in zip(row, ("t", "bootstrap_t"), ("Student-t", "bootstrap-t")):
-            for index, (spec, curve) in enumerate(part["curves"].items()):
+            handles, ceilings = [], []
+            for spec, curve in part["curves"].items():
                 dashed = spec in ("unscrambled", "shared-scramble")
                 line = ax.errorbar(per, curve[method], yerr=curve[f"{method}_se"], marker="o",
-                                   ms=3, capsize=2, ls="--" if dashed else "-", label=spec)
+                                   ms=3, capsize=2, ls="--" if dashed else "-")
+                # the legend from the curve itself: an errorbar's entry drew the dashed
+                # controls solid
+                line[0].set_label(spec)
+                handles.append(line[0])
                 if key == "scene":
                     # no interval holds a value all R replicates missed: the ceiling
-                    ax.plot(per, [1 - m for m in curve["constant_missed"]], ":", lw=1,
-                            color=line[0].get_color(),
-                            label="1 - all-R-equal misses" if index == 0 else None)
-            ax.axhline(result["level"], color="0.3", lw=1)
+                    ceilings += ax.plot(per, [1 - m for m in curve["constant_missed"]], ":", lw=1,
+                                        color=line[0].get_color(), label="1 - all-R-equal misses")
+            handles += ceilings[:1]
+            handles.append(ax.axhline(result["level"], color="0.3", lw=1,
+                                      label=f"nominal {result['level']:.0%}"))
             ax.set(xscale="log", xlabel="replicates per interval R", ylim=(-0.02, 1.02))
             ax.set_title(f"{label} {result['level']:.0%}\n{where}", fontsize=10)
             ax.set_xticks(per, [str(r) for r in per])
             ax.minorticks_off()
         row[0].set_ylabel("coverage")
-        row[0].legend(loc="lower right", fontsize=8)
+        # beside the panels, not over the curves (the controls run along 0)
+        row[1].legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1), fontsize=8)
     save(fig, path)
