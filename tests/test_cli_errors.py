@@ -304,6 +304,9 @@ def test_a_cold_kernel_cache_is_named_before_the_compile(monkeypatch, capsys):
     monkeypatch.setattr(raytrace._compiled, "kernels_loaded", lambda: False)
     logger = logging.getLogger("raytrace")
     real = os.path.exists
+    ours = [h for h in logger.handlers if getattr(h, "samplab", False)]
+    for handler in ours:                       # an earlier main() bound another stderr
+        logger.removeHandler(handler)
     _tell_library_notes()
     try:
         for cold in (False, True):
@@ -317,6 +320,8 @@ def test_a_cold_kernel_cache_is_named_before_the_compile(monkeypatch, capsys):
     finally:
         for handler in [h for h in logger.handlers if getattr(h, "samplab", False)]:
             logger.removeHandler(handler)
+        for handler in ours:
+            logger.addHandler(handler)
 
 
 def test_figures_label_their_lines_and_keep_legends_and_titles_readable(tmp_path, monkeypatch):
