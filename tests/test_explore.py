@@ -266,3 +266,22 @@ def test_a_newer_request_stops_an_absurd_one_within_a_second():
         mean_periodogram("jittered", 100000, 4, 16, rng=0, checkpoint=checkpoint)
     assert len(calls) == 3
     assert [periodogram_patterns(s) for s in (16, 1024, 4096, 100000)] == [64, 64, 16, 1]
+
+
+@pytest.mark.parametrize("width", [32, 64, 128, 256])
+def test_the_render_is_drawn_with_a_screen_pixel_per_image_pixel_or_more(width):
+    """At 256 px wide the render and error panels had stayed 190 screen pixels wide,
+    downsampling the image the page is for (issue 36)."""
+    pytest.importorskip("bokeh")
+    from analysis.explore import compute_side, scene_at
+    from analysis.explore._page import SIZE, Column
+
+    scene = scene_at("checker-tilted", width)
+    side = compute_side(scene, "jittered", 1, "shuffled", 0, 2)
+    column = Column("A")
+    column.show(side)
+    rows, columns = side.render.shape
+    for fig in (column.render, column.error):
+        assert fig.frame_width >= max(columns, SIZE)
+        assert fig.frame_height >= rows
+        assert abs(fig.frame_height / fig.frame_width - rows / columns) < 0.01

@@ -158,10 +158,10 @@ def test_the_installed_kernels_cache_outside_site_packages_and_uninstall_leaves_
     done = subprocess.run([str(python), "-c", render], cwd=tmp_path, env=env, capture_output=True,
                           text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-2000:]
-    assert list(cache.rglob("*.nbi")), "the kernels cached nowhere in SAMPLAB_CACHE_DIR"
     left = [str(p) for name in PACKAGES for p in (purelib / name).rglob("*")
             if p.suffix in (".nbi", ".nbc", ".stamp")]
     assert left == []
+    assert list(cache.rglob("*.nbi")), "the kernels cached nowhere in SAMPLAB_CACHE_DIR"
     subprocess.run([str(python), "-m", "pip", "uninstall", "--yes", "--quiet", "samplab"],
                    check=True, capture_output=True)
     assert [name for name in PACKAGES if (purelib / name).exists()] == []

@@ -25,6 +25,15 @@ _executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="samplab-explor
 SIZE = 190                     # pixels of a plot's frame: both samplers fit 1280 x 720
 
 
+def image_frame(columns, rows):
+    """(width, height) of the render's and the error's frames for an image of
+    ``columns`` x ``rows``: at least SIZE wide, and never fewer screen pixels than image
+    pixels (a 256-pixel render in a 190-pixel frame would hide the very aliasing and
+    noise the page is for); square pixels."""
+    width = max(SIZE, columns)
+    return width, max(1, round(width * rows / columns))
+
+
 def _image_figure(title, palette, low, high, *, log=False, colour_bar=True):
     from bokeh.models import ColorBar, ColumnDataSource, LinearColorMapper, LogColorMapper
     from bokeh.plotting import figure
@@ -96,9 +105,10 @@ class Column:
     def show(self, side):
         rows, columns = side.render.shape
         aspect = {"dw": [1.0], "dh": [rows / columns]}
+        width, height = image_frame(columns, rows)
         for fig in (self.render, self.error):        # square pixels
             fig.y_range.end = rows / columns
-            fig.frame_height = max(1, round(SIZE * rows / columns))
+            fig.frame_width, fig.frame_height = width, height
         self.render.title.text = f"{self.label} {side.sampler}: render"
         self.error.title.text = f"{self.label}: render − exact"
         self.spectrum.title.text = f"{self.label}: mean periodogram"
@@ -168,9 +178,9 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
 
     left = Column("A")
     right = Column("B", error_mapper=left.error_mapper)
-    status = pn.pane.HTML('<span class="samplab-status">computing...</span>', width=520)
-    changed = pn.pane.HTML("", width=520, styles={"font-size": "15px"})
-    table = pn.pane.HTML("", width=700)
+    status = pn.pane.HTML('<span class="samplab-status">computing...</span>', width=470)
+    changed = pn.pane.HTML("", width=470, styles={"font-size": "15px"})
+    table = pn.pane.HTML("", width=790)        # its ten columns, the engine last
     generation = itertools.count()
     latest = [0]
 
