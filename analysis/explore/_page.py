@@ -178,8 +178,8 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
 
     left = Column("A")
     right = Column("B", error_mapper=left.error_mapper)
-    status = pn.pane.HTML('<span class="samplab-status">computing...</span>', width=470)
-    changed = pn.pane.HTML("", width=470, styles={"font-size": "15px"})
+    status = pn.pane.HTML('<span class="samplab-status">computing...</span>', width=440)
+    changed = pn.pane.HTML("", width=440, styles={"font-size": "15px"})
     table = pn.pane.HTML("", width=790)        # its ten columns, the engine last
     generation = itertools.count()
     latest = [0]
