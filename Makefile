@@ -57,8 +57,15 @@ $(DEMO_STAMP): $(BIN)/python pyproject.toml $(SOURCES)
 	rm -rf build samplab.egg-info
 	touch $(DEMO_STAMP)
 
+# an editable samplab installed by hand (no $(STAMP)) is kept: `pip install .` over it
+# would quietly replace the checkout's code with a copy
+EDITABLE = $(BIN)/python -I -c 'import importlib.metadata as m, json, sys; \
+	text = m.distribution("samplab").read_text("direct_url.json") or "{}"; \
+	sys.exit(not json.loads(text).get("dir_info", {}).get("editable"))' 2>/dev/null
+
 demo: $(BIN)/python
 	@if [ -e $(STAMP) ]; then $(MAKE) --no-print-directory $(STAMP); \
+	 elif $(EDITABLE); then echo "make: samplab is installed editable in $(VENV); the demo runs on it"; \
 	 else $(MAKE) --no-print-directory $(DEMO_STAMP); fi
 	$(BIN)/samplab demo
 

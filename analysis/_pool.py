@@ -18,20 +18,24 @@ def _quiet_worker():
 
 
 def pool_size(workers, tasks):
-    """The processes to start for ``tasks`` tasks: ``min(workers, tasks)``, at least one.
+    """The processes to start for ``tasks`` tasks: ``min(workers, tasks, cores)``, at
+    least one.
 
     A process beyond the tasks only idles (``--workers 1000`` had forked about 740 for
-    2 trials on 2 cores). When the cap cuts a count above the machine's cores, which
-    only an explicit request gives, one line on stderr says so; a default (the cores)
-    capped at fewer tasks is not worth a line.
+    2 trials on 2 cores), and one beyond the machine's cores only shares them: every
+    task is CPU-bound, so more processes than cores add memory (each imports numpy and
+    numba), never speed. When the cap cuts a count above the cores, which only an
+    explicit request gives, one line on stderr says so; a default (the cores) capped at
+    fewer tasks is not worth a line.
     """
     import os
     import sys
 
-    size = max(1, min(workers, tasks))
-    if size < workers and workers > (os.cpu_count() or 1):
-        print(f"samplab: workers {workers} capped at {size}, the number of tasks "
-              f"({tasks} to run)", file=sys.stderr)
+    cores = os.cpu_count() or 1
+    size = max(1, min(workers, tasks, cores))
+    if size < workers and workers > cores:
+        print(f"samplab: workers {workers} capped at {size} (this machine's {cores} cores, "
+              f"{tasks} tasks to run)", file=sys.stderr)
     return size
 
 

@@ -62,9 +62,18 @@ class SamplerInfo:
         """``function(*args, **keywords)``: the sampler's points, checked (see above)."""
         try:
             points = self.function(*args, **keywords)
-        except ValueError:
-            raise
+        except ValueError as exc:
+            if self._own or _raised_in_samplers(exc):
+                raise                   # a count or an argument refused in samplab's words
+            # a plugin's ValueError may refuse a count or be its bug (a numpy reshape): in
+            # both cases the user needs its name and line, and it stays a ValueError
+            raise ValueError(f"sampler {self.where} raised ValueError{_location(exc, self._file)}: "
+                             f"{_one_line(exc)}") from exc
         except TypeError as exc:
+            if not self._own and len(traceback.extract_tb(exc.__traceback__)) == 1:
+                # raised by the call itself: the function does not take the signature
+                raise TypeError(f"sampler {self.where} does not take the sampler call "
+                                f"f(n, dim=2, *, rng=None, batch=None): {_one_line(exc)}") from None
             if _raised_in_samplers(exc):
                 raise                   # check_int and the like, refusing an argument
             raise self._fault(exc) from exc
@@ -73,6 +82,15 @@ class SamplerInfo:
         except Exception as exc:
             raise self._fault(exc) from exc
         return check_points(points, _shape(args, keywords), f"sampler {self.where} returned")
+
+    @property
+    def _own(self) -> bool:
+        """Whether the function is samplab's (its errors are already in its words)."""
+        return (getattr(self.function, "__module__", None) or "").split(".")[0] == "samplers"
+
+    @property
+    def _file(self):
+        return getattr(getattr(self.function, "__code__", None), "co_filename", None)
 
     @property
     def where(self) -> str:
@@ -87,8 +105,7 @@ class SamplerInfo:
 
     def _fault(self, exc):
         """ValueError naming the sampler, the exception and the line that raised it."""
-        own = getattr(getattr(self.function, "__code__", None), "co_filename", None)
-        return ValueError(f"sampler {self.where} failed{_location(exc, own)}: "
+        return ValueError(f"sampler {self.where} failed{_location(exc, self._file)}: "
                           f"{type(exc).__name__}: {_one_line(exc)}")
 
     def __reduce__(self):

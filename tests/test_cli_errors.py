@@ -14,6 +14,9 @@ def run(*args, cwd=None):
 
 
 @pytest.mark.parametrize("args, message", [
+    # a name left out between commas is a slip, not a shorter list (issue 36 review)
+    (["table", "--samplers", "uniform,", "--trials", "2"], "has an empty name between its commas"),
+    (["table", "--samplers", "uniform,,jittered", "--trials", "2"], "(uniform,jittered?)"),
     (["render", "--scene", "{tmp}", "-o", "{tmp}/r.png"], "is a folder; give a scene file"),
     (["reference", "--scene", "{tmp}", "-o", "{tmp}/r.npy"], "is a folder; give a scene file"),
     (["analyse", "{tmp}"], "is a folder; give a point file"),
@@ -356,3 +359,13 @@ def test_figures_label_their_lines_and_keep_legends_and_titles_readable(tmp_path
     assert drawn[-1].axes[0].get_legend() is None
     lecture.nrooks_shuffle("unused.png", quick=True)
     assert "\n" in drawn[-1].get_suptitle()
+
+
+def test_a_reader_that_stops_early_is_no_error():
+    """`samplab scenes | head -1`: the reader closes the pipe, which is its right, not
+    samplab's error (it printed 'samplab: error: Broken pipe' and exited 2)."""
+    command = f"{sys.executable} -m analysis.cli scenes | true"
+    for _ in range(3):                  # `true` exits before samplab's start-up is over
+        done = subprocess.run(["bash", "-c", f"set -o pipefail; {command}"], capture_output=True,
+                              text=True, timeout=120)
+        assert done.returncode == 0 and done.stderr == "", done.stderr

@@ -121,6 +121,14 @@ def wrong_dim(n, dim=2, *, rng=None, batch=None):
 
 def raising(n, dim=2, *, rng=None, batch=None):
     return {}["missing"]
+
+
+def reshaped(n, dim=2, *, rng=None, batch=None):
+    return _uniform(n, dim, rng, batch).reshape(n, 7)
+
+
+def old_signature(n, dim=2, rng=None):
+    return np.zeros((n, dim))
 '''
 # the refusal each broken sampler gets, wherever it is called from
 REFUSALS = {"nan_points": r"returned nan at (pattern \d+, )?point \d+, coordinate 1; a sampler "
@@ -130,7 +138,13 @@ REFUSALS = {"nan_points": r"returned nan at (pattern \d+, )?point \d+, coordinat
             "one_more": r"returned an array of shape \((\d+, )?17, 2\); .* of shape \((\d+, )?16, 2\)",
             "wrong_dim": r"returned an array of shape \((\d+, )?16, 3\); .* of shape \((\d+, )?16, 2\)",
             "raising": r"failed at .*broken\.py, line %d: KeyError: 'missing'"
-                       % (BROKEN.splitlines().index('    return {}["missing"]') + 1)}
+                       % (BROKEN.splitlines().index('    return {}["missing"]') + 1),
+            # a plugin's own ValueError (its bug or a count it refuses) names it and its line
+            "reshaped": r"raised ValueError at .*broken\.py, line %d: cannot reshape array"
+                        % (BROKEN.splitlines().index("    return _uniform(n, dim, rng, batch).reshape(n, 7)") + 1),
+            # every consumer but `samples` passes batch=
+            "old_signature": r"does not take the sampler call f\(n, dim=2, \*, rng=None, "
+                             r"batch=None\): .*unexpected keyword argument 'batch'"}
 
 
 def _broken(tmp_path):
@@ -168,6 +182,8 @@ def test_a_plugin_returning_bad_points_is_refused_in_one_line_by_every_command(t
                                         "-n", "16", "--trials", "2", "-o", str(tmp_path / "c.png")],
             "samples": ["samples", name, "-n", "16"],
         }
+        if function == "old_signature":
+            del commands["samples"]          # it takes samples' call, without batch=
         for command, argv in commands.items():
             _one_line_refusal(capsys, argv, words)
         assert not (tmp_path / "r.npy").exists() and not (tmp_path / "t.json").exists()
@@ -208,12 +224,16 @@ def test_the_library_refuses_a_plugins_bad_points_too(tmp_path):
     for function, words in REFUSALS.items():
         name = f"{path}:{function}"
         entry = samplers.info(name)
-        for call in (lambda: entry(16, 2, rng=0), lambda: entry(16, 2, rng=0, batch=3),
-                     lambda: samplers.stratified_groups(16, (2, 2), sampler=name, rng=0),
-                     lambda: render(_tiny("rect-defocus"), name, 16, rng=0, engine="numpy")):
-            with pytest.raises(ValueError, match=re.escape(f"sampler '{name}' ") + words):
+        calls = [lambda: entry(16, 2, rng=0), lambda: entry(16, 2, rng=0, batch=3),
+                 lambda: samplers.stratified_groups(16, (2, 2), sampler=name, rng=0),
+                 lambda: render(_tiny("rect-defocus"), name, 16, rng=0, engine="numpy")]
+        # a function without batch= takes the one call without it; the others are a TypeError
+        kind = TypeError if function == "old_signature" else ValueError
+        for call in calls[function == "old_signature":]:
+            with pytest.raises(kind, match=re.escape(f"sampler '{name}' ") + words):
                 call()
-    # its own ValueError (a count it refuses) is its own words, and check_spp quotes it
+    # its own ValueError (a count it refuses) keeps its words behind its name and line, and
+    # check_spp quotes it
     def picky(n, dim=2, *, rng=None, batch=None):
         if n != 4:
             raise ValueError(f"n must be 4 for sampler 'picky', got {n}")
@@ -221,7 +241,9 @@ def test_the_library_refuses_a_plugins_bad_points_too(tmp_path):
 
     entry = samplers.register("test-picky", picky, sizes=lambda n: n == 4)
     try:
-        with pytest.raises(ValueError, match="^n must be 4 for sampler 'picky', got 5$"):
+        with pytest.raises(ValueError, match=r"^sampler 'test-picky' \(test_plugins:.*picky\) "
+                                             r"raised ValueError at .*test_plugins\.py, line \d+: "
+                                             r"n must be 4 for sampler 'picky', got 5$"):
             entry(5, 2)
         with pytest.raises(ValueError, match="spp=5 is not a sample count sampler 'test-picky' "
                                              "takes: n must be 4"):

@@ -1,4 +1,4 @@
-"""The process pool starts no more processes than there are tasks (issue 36)."""
+"""The process pool starts no more processes than there are tasks or cores (issue 36)."""
 
 import multiprocessing
 import os
@@ -8,13 +8,17 @@ import pytest
 from analysis import _pool
 
 
-def test_pool_size_is_the_tasks_and_says_so_only_for_an_asked_count(capsys):
+def test_pool_size_is_the_tasks_or_the_cores_and_says_so_only_for_an_asked_count(capsys):
     cores = os.cpu_count() or 1
-    assert _pool.pool_size(cores + 60, 2) == 2
-    assert capsys.readouterr().err == (f"samplab: workers {cores + 60} capped at 2, the number "
-                                       "of tasks (2 to run)\n")
-    assert _pool.pool_size(cores, 1) == 1 and _pool.pool_size(3, 10) == 3
+    assert _pool.pool_size(cores + 60, 1) == 1
+    assert capsys.readouterr().err == (f"samplab: workers {cores + 60} capped at 1 (this "
+                                       f"machine's {cores} cores, 1 tasks to run)\n")
+    # 1000 workers for many tasks: the cores, not hundreds of processes sharing them
+    assert _pool.pool_size(1000, 240) == min(cores, 240)
+    assert f"workers 1000 capped at {min(cores, 240)}" in capsys.readouterr().err
+    assert _pool.pool_size(cores, 1) == 1 and _pool.pool_size(1, 10) == 1
     assert _pool.pool_size(cores, 0) == 1             # a resumed sweep with nothing left
+    assert _pool.pool_size(cores, 10 * cores) == cores
     assert capsys.readouterr().err == ""              # the default capped: no line
 
 
@@ -39,8 +43,8 @@ def test_a_table_with_64_workers_for_2_trials_forks_2(started, capsys):
 
     result = error_table(scene_at("checker-front", 32), ["uniform"], [4], 2, workers=64,
                          progress=False)
-    assert len(result["rows"]) == 1 and started == [2]
-    assert "workers 64 capped at 2" in capsys.readouterr().err
+    assert len(result["rows"]) == 1 and started == [min(2, os.cpu_count() or 1)]
+    assert "workers 64 capped at" in capsys.readouterr().err
 
 
 def test_a_sweep_with_64_workers_for_2_cases_forks_2(started, tmp_path, capsys):
@@ -50,4 +54,5 @@ def test_a_sweep_with_64_workers_for_2_cases_forks_2(started, tmp_path, capsys):
     path.write_text('integrands = ["disk"]\nsamplers = ["uniform", "jittered"]\nspp = [4]\n'
                     'trials = 2\noutput = "s.csv"\n')
     run_sweep(load_sweep(path), workers=64, progress=False)
-    assert started == [2] and "workers 64 capped at 2" in capsys.readouterr().err
+    assert started == [min(2, os.cpu_count() or 1)]
+    assert "workers 64 capped at" in capsys.readouterr().err

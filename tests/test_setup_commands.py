@@ -107,6 +107,14 @@ def test_the_setup_commands_work_in_either_order_repeatedly(order, tmp_path):
     # the kernels cached where SAMPLAB_CACHE_DIR says, not in the checkout or the venv
     assert list(cache.rglob("*.nbi")), "no kernel was cached in SAMPLAB_CACHE_DIR"
     assert not list(clone.rglob("*.nbi"))
+    if order == "reversed":
+        # an editable install made by hand (no stamp of make test's) is kept by make demo,
+        # not replaced by a copy of the checkout
+        (clone / ".venv" / ".installed").unlink()
+        done = _run("make demo", clone, env)
+        assert "installed editable" in done.stdout and "pip install" not in done.stdout
+        assert _run(f"{clone / '.venv' / 'bin' / 'python'} -I -c 'import raytrace; print(raytrace.__file__)'",
+                    tmp_path, env).stdout.startswith(str(clone / "raytrace"))
     if order == "readme":
         # pip's uninstall leaves nothing of samplab behind, after the kernels ran
         site = _site_packages(clone)

@@ -109,6 +109,9 @@ def main(argv=None) -> int:
     except (ValueError, TypeError) as exc:
         print(f"samplab: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:                  # `samplab scenes | head -1`: the reader has all it wants
+        _quiet_stdout()
+        return 0
     except OSError as exc:                   # a folder where a file was meant, no permission
         where = f": {exc.filename}" if exc.filename else ""
         print(f"samplab: error: {exc.strerror or exc}{where}", file=sys.stderr)
@@ -120,5 +123,18 @@ def main(argv=None) -> int:
                 else "no output file was written")
         print(f"samplab: interrupted; {done}", file=sys.stderr)
         return 130
-    except BrokenPipeError:
-        return 0
+
+
+def _quiet_stdout():
+    """Point stdout at /dev/null, so the interpreter's flush at exit does not raise the
+    broken pipe again (Python's documented advice for SIGPIPE)."""
+    import os
+
+    try:
+        sys.stdout.flush()
+    except (OSError, ValueError):
+        pass
+    try:
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass              # an in-process caller's stdout that is no file: nothing to flush

@@ -13,6 +13,10 @@ def names(text, option=None):
     if option is not None and text is not None and not values:
         # `--samplers ''` read as absent ran every sampler, the opposite of what it says
         raise ValueError(f"{option} {text!r} names nothing; give at least one name")
+    if option is not None and values and len(values) != len(text.split(",")):
+        # 'uniform,' or 'a,,b': a name left out by a slip, not a list of fewer names
+        raise ValueError(f"{option} {text!r} has an empty name between its commas; give "
+                         f"the names as NAME,NAME,... ({','.join(values)}?)")
     if option is not None and values:
         once(values, option, text)
     return values
@@ -74,8 +78,8 @@ HELP = {
     "seed": "seed of the SeedSequence every repetition is spawned from (default: %(default)s)",
     "scene": "a built-in scene (`samplab scenes`) or a scene file (default: %(default)s)",
     "resolution": "replace the scene's resolution, COLSxROWS (the film window stays)",
-    "workers": "processes or threads working at once, never more than the tasks "
-               "(default: all cores)",
+    "workers": "processes or threads working at once, never more than the tasks or the "
+               "cores (default: all cores)",
     "progress": "progress bar on stderr (default: only on a terminal)",
     "strategy": STRATEGY_HELP,
     "format": "output format (default: %(default)s)",
