@@ -4,7 +4,6 @@ import io
 import json
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -125,13 +124,13 @@ def test_the_page_in_chromium(tmp_path):
             assert row_cells(page, "multijitter", 4) is None
             assert change(page, "trials", 8) is None
             assert change(page, "spp", 64) is None
-            # an absurd request (100000 spp: seconds a trial) says so and a newer one stops
-            # it within a second: the page ends on the newer one's rows at once
+            # an absurd request (100000 spp: minutes for its trials) says so, and a newer one
+            # replaces it: the page ends on the newer one's rows, the absurd one's never
+            # shown (without the cancel, `change` times out waiting behind it)
             started(page, set_input(page, "spp", 100000))
             assert "takes a while" in page.locator(".samplab-status").inner_text()
-            clock = time.perf_counter()
             assert change(page, "spp", 64) is None and row_cells(page, "multijitter", 64)
-            assert time.perf_counter() - clock < 5.0
+            assert row_cells(page, "multijitter", 100000) is None
 
             bad = tmp_path / "bad.toml"
             bad.write_text("[camera\nresolution = ")
@@ -226,12 +225,12 @@ def test_the_tables_checks_apply_on_the_page_before_any_work():
         "4.4e+09 rays: this takes a while; any change stops it"]   # 64 x 43 x 100000 x 8 x 2
 
 
-def test_a_newer_request_stops_an_absurd_one_within_a_second():
+def test_a_newer_request_stops_an_absurd_one_inside_its_first_render(monkeypatch):
     """Issue 36: the older request stopped only between trials (seconds each at 100000
-    spp); now before each render chunk and each periodogram chunk."""
-    import threading
-    import time
-
+    spp); now before each render chunk and each periodogram chunk. Counted, not timed:
+    the newer request arrives as the first full-size render starts, and that render
+    must not finish."""
+    import raytrace
     from analysis.explore import compute_side, scene_at
     from analysis.explore._compute import periodogram_patterns
     from analysis.spectrum import mean_periodogram
@@ -239,21 +238,21 @@ def test_a_newer_request_stops_an_absurd_one_within_a_second():
 
     scene = scene_at("checker-tilted", 32)
     compute_side(scene, "jittered", 4, "shuffled", 0, 2)          # the kernels and reference
-    newer, outcome = threading.Event(), {}
+    real, newer, renders = raytrace.render, [False], {"started": 0, "finished": 0}
 
-    def absurd():
-        try:
-            compute_side(scene, "jittered", 100000, "shuffled", 0, 8, cancelled=newer.is_set)
-        except Cancelled:
-            outcome["stopped"] = time.perf_counter()
+    def render(target, *args, **kwargs):
+        full = target.camera.resolution == scene.camera.resolution
+        if full:
+            renders["started"] += 1
+            newer[0] = True                      # the newer request comes in now
+        image = real(target, *args, **kwargs)
+        renders["finished"] += full
+        return image
 
-    thread = threading.Thread(target=absurd)
-    thread.start()
-    time.sleep(1.0)                              # inside the first trials' renders
-    asked = time.perf_counter()
-    newer.set()
-    thread.join(30)
-    assert "stopped" in outcome and outcome["stopped"] - asked < 1.0, outcome
+    monkeypatch.setattr(raytrace, "render", render)
+    with pytest.raises(Cancelled):
+        compute_side(scene, "jittered", 100000, "shuffled", 0, 8, cancelled=lambda: newer[0])
+    assert renders == {"started": 1, "finished": 0}
     # the periodogram asks too (64 patterns of 100000 points took 21 s), and keeps to
     # 2**16 points past 1024 spp
     calls = []
