@@ -15,7 +15,8 @@ import math
 import statistics
 import time
 
-ENGINES = ("auto", "numpy", "numba")
+from raytrace import ENGINES
+
 ENGINE_NOTES = {"numba": "compiled kernels", "numpy": "numpy arrays"}
 # a trial's render is repeated (same seed, same image) until this much is timed: at
 # 48 x 32 a compiled render takes ~0.3 ms, within a few timer and cache hiccups of noise

@@ -362,7 +362,7 @@ def test_bad_engines_are_refused_before_work():
 def test_the_table_and_pareto_commands_take_engine_and_print_it(tmp_path):
     from analysis.cli import _build_parser
     from analysis.cli._options import ENGINES
-    from analysis.timing import ENGINES as library
+    from raytrace import ENGINES as library
 
     assert ENGINES == library
     pareto = _build_parser().parse_args(["pareto", "-o", "p.png", "--engine", "numpy"])

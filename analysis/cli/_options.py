@@ -60,7 +60,7 @@ def check_suffix(path, allowed, option):
 # used (`strategies`), and the two names kept here are tested equal to the library's.
 DEFAULT_SCENE = "checker-tilted"             # analysis.table.DEFAULT_SCENE
 FIGURE_SUFFIXES = (".png", ".svg", ".pdf")   # analysis.figures.style.FIGURE_FORMATS
-ENGINES = ("auto", "numpy", "numba")        # analysis.timing.ENGINES
+ENGINES = ("auto", "numpy", "numba")        # raytrace.ENGINES (no numpy for --help)
 FIGURE_HELP = "figure: .png, .svg or .pdf, by the suffix"
 STRATEGY_HELP = ("shuffled: pixel, lens and time stratified alone and paired at random "
                  "(padding); joint: one sampler over all dimensions; identity: paired in "
@@ -127,7 +127,7 @@ def seed(text):
 
 
 def add_engine(parser):
-    """``--engine`` (the names are `analysis.timing.ENGINES`, tested equal)."""
+    """``--engine`` (the names are `raytrace.ENGINES`, tested equal)."""
     parser.add_argument("--engine", choices=ENGINES, default="auto", help=HELP["engine"])
 
 
