@@ -27,7 +27,7 @@ from ._fill import fill_owen as _fill_owen, fill_samples as _fill_samples
 from ._fill import fill_owen_streams as _fill_owen_streams, fill_strata as _fill_strata
 from ._fill_streams import fill_streams as _fill_streams
 from ._fill_arrays import fill_array_streams as _fill_array_streams
-from ._kernel_params import (APERTURES, camera_parameters, checkerboard_parameters,  # noqa: F401
+from .engine.params import (APERTURES, camera_parameters, checkerboard_parameters,  # noqa: F401
                              rectangle_parameters)
 
 _KEEP = 1.0 - DEPTH_TIE          # worlds.shade_rectangles' tie rule

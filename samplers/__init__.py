@@ -31,13 +31,15 @@ from . import _builtin  # noqa: F401  (registers the built-in samplers)
 from ._check_form import check_form
 from ._source import CompiledForm, check_points
 from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
-from ._streams import bounded, key_words, philox4x32, word_uniforms
+from ._pattern import StreamPattern
+from ._streams import (bounded, fisher_yates, key_words, philox4x32, stream_uniforms, stream_words,
+                       word_uniforms)
 from ._bluenoise import dithered, void_and_cluster
 from ._zsobol import zsobol, zsobol_joint, zsobol_plain
 from ._validate import ONE_MINUS, as_generator, available_memory, check_batch, check_int, check_memory
 
 __all__ = [
-    "CompiledForm", "DISK_MAPS", "dithered", "void_and_cluster", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
+    "StreamPattern", "fisher_yates", "stream_uniforms", "stream_words", "CompiledForm", "DISK_MAPS", "dithered", "void_and_cluster", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
     "available_memory", "balanced_factors", "bounded", "check_batch", "check_form", "check_int", "check_points", "check_memory", "cmj", "cmj_patterns", "concentric_map", "disk_map",
     "fair_integers", "get", "grid4d", "halton", "info", "jittered", "key_words", "modulo_counts",
     "multijitter", "naive_map", "fibonacci_index", "generating_vector", "kronecker",

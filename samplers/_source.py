@@ -33,6 +33,8 @@ from typing import Callable
 
 import numpy as np
 
+from ._pattern import StreamPattern
+
 LAYOUTS = ("points", "strata", "digits", "screen")
 STREAMS = (None, "multijitter", "nrooks", "cmj", "nqueens", "pmj02", "oa", "oa-jittered", "sobol",
            "halton", "shifted")
@@ -100,6 +102,11 @@ class CompiledForm:
         distribution. False (the default, a plugin's): the renderer calls ``draw`` and
         traces what ``build`` makes, so the samples are the sampler's own. The built-in
         uniform, jittered, grid4d and sobol-owen set it.
+    pattern : StreamPattern, optional
+        The sampler's per-pixel pattern from a render's counter-based streams
+        (`samplers.StreamPattern`): with one, a renderer draws each pixel's points
+        from the streams in both engines (any window, any worker count, the same
+        points); without, from a generator per tile through ``draw`` and ``build``.
     """
 
     draw: Callable
@@ -110,8 +117,11 @@ class CompiledForm:
     stream: str | None = None
     table: Callable | None = None
     uniform_draws: bool = False
+    pattern: StreamPattern | None = None
 
     def __post_init__(self):
+        if self.pattern is not None and not isinstance(self.pattern, StreamPattern):
+            raise TypeError(f"pattern must be a samplers.StreamPattern or None, got {self.pattern!r}")
         if self.layout not in LAYOUTS:
             raise ValueError(f"layout must be one of {LAYOUTS}, got {self.layout!r}")
         if not callable(self.draw) or not callable(self.build):

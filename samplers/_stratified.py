@@ -9,7 +9,9 @@ import numpy as np
 from ._factor import balanced_factors
 from ._permutations import (compiled_decode, permutation_draws, permutations_from_draws,
                             shuffled_ranges)
+from ._pattern import StreamPattern
 from ._source import CompiledForm
+from ._streams import fisher_yates, stream_uniforms, stream_words, word_uniforms
 from ._validate import ONE_MINUS, as_generator, check_batch, check_dim_allowed, check_int, finish
 
 
@@ -118,12 +120,41 @@ def _uniform_draws(gen, count, n, dim):
     return gen.random((count, n, dim))
 
 
-UNIFORM_FORM = CompiledForm(_uniform_draws, lambda draws, n, dim: np.minimum(draws, ONE_MINUS),
-                            layout="strata", grid=None, permuted=False, uniform_draws=True)
+def _uniform_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's uniform points: coordinate d of sample j is word d % 4 of the counter
+    (j, pixel, purpose, d // 4)."""
+    return np.minimum(stream_uniforms(key, pixels, spp, dim, purpose), ONE_MINUS)
+
+
+def _jittered_pattern(key, pixels, spp, dim, purpose, tables):
+    """`_uniform_pattern`'s uniforms placed in the cells of the balanced grid, as
+    `jittered` places its own."""
+    points = stream_uniforms(key, pixels, spp, dim, purpose)
+    return np.minimum(_product_grid(points, balanced_factors(spp, dim)), ONE_MINUS)
+
+
+def _jittered_tables(n, dim):
+    """ints (dim, 1 + n): the cells along each dimension, then point j's cell (C order
+    of the grid, as `jittered` places point j); floats (dim, 1): 1 / cells where that
+    is a power of two (an exact product instead of a division a sample), else 0."""
+    grid = balanced_factors(n, dim)
+    ints = np.empty((dim, 1 + n), dtype=np.int64)
+    ints[:, 0] = grid
+    ints[:, 1:] = np.unravel_index(np.arange(n), grid)
+    scales = np.array([[1.0 / c if c & (c - 1) == 0 else 0.0] for c in grid])
+    return ints, scales
+
+
+UNIFORM_FORM = CompiledForm(
+    _uniform_draws, lambda draws, n, dim: np.minimum(draws, ONE_MINUS), layout="strata", grid=None,
+    permuted=False, uniform_draws=True,
+    pattern=StreamPattern("samplers.kernels._stratified:uniform_pattern", _uniform_pattern))
 JITTERED_FORM = CompiledForm(
     _uniform_draws,
     lambda draws, n, dim: np.minimum(_product_grid(draws.copy(), balanced_factors(n, dim)), ONE_MINUS),
-    layout="strata", grid=balanced_factors, uniform_draws=True)
+    layout="strata", grid=balanced_factors, uniform_draws=True,
+    pattern=StreamPattern("samplers.kernels._stratified:jittered_pattern", _jittered_pattern,
+                          _jittered_tables))
 
 
 def grid4d(n, dim=4, *, rng=None, batch=None):
@@ -196,6 +227,8 @@ def _nrooks_draws(gen, count, n, dim):
 
 
 def _nrooks_build(draws, n, dim):
+    """Point k: (jitter + k) / n in dimension 0, (jitter + perm_d[k]) / n in dimension
+    d >= 1, ``perms`` (count, dim - 1, n)."""
     jitter, perms = draws
     points = jitter.copy()
     points[..., 0] += np.arange(n)
@@ -260,9 +293,16 @@ def _multijitter_draws(gen, count, n, dim):
 
 def _multijitter_build(draws, n, dim):
     codes_pi, codes_sigma, jitter = draws
-    count = len(jitter)
     m, q = balanced_factors(n, 2)
-    pi, sigma = permutations_from_draws(codes_pi, q), permutations_from_draws(codes_sigma, m)
+    return _multijitter_points(permutations_from_draws(codes_pi, q),
+                               permutations_from_draws(codes_sigma, m), jitter)
+
+
+def _multijitter_points(pi, sigma, jitter):
+    """Chiu et al.'s points from the column permutations pi (count, m, q), the row
+    permutations sigma (count, q, m) and the jitter (count, n, 2)."""
+    count, m, q = pi.shape
+    n = m * q
     column = np.arange(m).reshape(m, 1)
     row = np.arange(q).reshape(1, q)
     points = jitter.copy()
@@ -272,7 +312,42 @@ def _multijitter_build(draws, n, dim):
     return finish(points, count)
 
 
-NROOKS_FORM = CompiledForm(_nrooks_draws, _nrooks_build, stream="nrooks")
+def _nrooks_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's N-rooks points: dimension d's counters (j, pixel, purpose, d) give
+    point j's jitter (word 0) and the Fisher-Yates draw at step j of the dimension's
+    permutation (word 1; dimension 0 keeps the intervals in order)."""
+    jitter = np.empty((len(pixels), spp, dim))
+    perms = np.empty((len(pixels), dim - 1, spp), dtype=np.intp)
+    for d in range(dim):
+        words = stream_words(key, pixels, spp, purpose, d)
+        jitter[..., d] = word_uniforms(words[0])
+        if d:
+            perms[:, d - 1] = fisher_yates(words[1])
+    return _nrooks_build((jitter, perms if dim > 1 else None), spp, dim)
+
+
+def _multijitter_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's multi-jittered points: the counter (k, pixel, purpose, 0) gives point
+    k's jitter (words 0 and 1), word 2 of sample i q + s the Fisher-Yates draw at step s
+    of column i's permutation, word 3 of sample j m + s that of row j's."""
+    m, q = tables[0][0]
+    words = stream_words(key, pixels, spp, purpose)
+    count = len(pixels)
+    jitter = np.stack([word_uniforms(words[0]), word_uniforms(words[1])], axis=-1)
+    return _multijitter_points(fisher_yates(words[2].reshape(count, m, q)),
+                               fisher_yates(words[3].reshape(count, q, m)), jitter)
+
+
+def _multijitter_tables(n, dim):
+    """ints [[m, q]], the grid; None but in 2D."""
+    return (np.array([balanced_factors(n, 2)]), np.zeros((0, 0))) if dim == 2 else None
+
+
+NROOKS_FORM = CompiledForm(_nrooks_draws, _nrooks_build, stream="nrooks",
+                           pattern=StreamPattern("samplers.kernels._stratified:nrooks_pattern",
+                                                 _nrooks_pattern))
+
+
 def _multijitter_compiled(draws, n, dim):
     from .kernels import multijitter_points
 
@@ -281,4 +356,7 @@ def _multijitter_compiled(draws, n, dim):
     return multijitter_points(compiled_decode(codes_pi, q), compiled_decode(codes_sigma, m), jitter)
 
 
-MULTIJITTER_FORM = CompiledForm(_multijitter_draws, _multijitter_compiled, stream="multijitter")
+MULTIJITTER_FORM = CompiledForm(
+    _multijitter_draws, _multijitter_compiled, stream="multijitter",
+    pattern=StreamPattern("samplers.kernels._stratified:multijitter_pattern", _multijitter_pattern,
+                          _multijitter_tables))

@@ -119,3 +119,41 @@ def bounded(words, bound):
     (Lemire's multiply-shift). Not exactly uniform: a value's probability differs from
     1 / bound by less than 1 / 2^32 (relative error below bound / 2^32)."""
     return (np.asarray(words, dtype=np.uint64) * np.asarray(bound, dtype=np.uint64)) >> _SHIFT
+
+
+def stream_words(key, pixels, count, purpose, extra=0):
+    """(4, P, count) uint64: the words of the counters (j, pixel, purpose, extra), j <
+    count, for each flat pixel index of ``pixels`` under the render's 64-bit ``key``
+    (`samplers.kernels.pixel_words` in compiled code)."""
+    k0, k1 = key_words(key)
+    samples = np.arange(count, dtype=np.uint64)[None, :]
+    where = np.asarray(pixels, dtype=np.uint64)[:, None]
+    return np.stack(philox4x32(samples, where, purpose, extra, k0, k1))
+
+
+def fisher_yates(draws):
+    """Permutations of range(L) (one per row of ``draws`` (..., L), intp): for i = L-1 .. 1,
+    swap i with ``bounded(draws[..., i], i + 1)`` (draws[..., 0] is not read): uniform
+    over all permutations to within a relative 2^-32 x L per step (multiply-shift, no
+    rejection). `samplers.kernels.shuffle_words` in compiled code."""
+    size = draws.shape[-1]
+    flat = draws.reshape(-1, size)
+    orders = np.tile(np.arange(size), (len(flat), 1))
+    rows = np.arange(len(flat))
+    for i in range(size - 1, 0, -1):
+        j = bounded(flat[:, i], i + 1).astype(np.intp)
+        held = orders[rows, j]
+        orders[rows, j] = orders[:, i]
+        orders[:, i] = held
+    return orders.reshape(draws.shape)
+
+
+def stream_uniforms(key, pixels, count, dim, purpose):
+    """(P, count, dim) float64 uniforms: coordinate d of sample j is word d % 4 of the
+    counter (j, pixel, purpose, d // 4), as `word_uniforms` maps it (unclipped)."""
+    out = np.empty((len(pixels), count, dim))
+    for extra in range((dim + 3) // 4):
+        words = stream_words(key, pixels, count, purpose, extra)
+        for w in range(min(4, dim - 4 * extra)):
+            out[..., 4 * extra + w] = word_uniforms(words[w])
+    return out

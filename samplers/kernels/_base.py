@@ -19,20 +19,26 @@ def available() -> bool:
     return numba is not None
 
 
-def jit(function=None, *, inline=False):
+def jit(function=None, *, inline=False, signature=None):
     """numba.njit with samplab's options (cached on disk in the per-user folder of
     `samplers.kernels.cache_root`, no fast-math, numpy's error model: x / 0 gives inf or
     nan as in the numpy path), or the function itself where numba is absent.
 
-    ``inline=True`` inlines a scalar helper into its callers at numba's IR level.
+    ``inline=True`` inlines a scalar helper into its callers at numba's IR level;
+    ``signature`` compiles the function eagerly for that numba signature (a compiled
+    pattern's, `samplers.kernels.pattern`, so the engine can call it through a pointer).
     """
     if function is None:
-        return lambda f: jit(f, inline=inline)
+        return lambda f: jit(f, inline=inline, signature=signature)
     if numba is None:
         return function
     options = {"inline": "always"} if inline else {}
     install_locator()
-    return numba.njit(cache=True, nogil=True, fastmath=False, error_model="numpy", **options)(function)
+    decorate = numba.njit(cache=True, nogil=True, fastmath=False, error_model="numpy", **options)
+    if signature is not None:
+        decorate = numba.njit(signature, cache=True, nogil=True, fastmath=False,
+                              error_model="numpy", **options)
+    return decorate(function)
 
 
 @jit(inline=True)

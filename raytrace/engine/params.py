@@ -40,7 +40,7 @@ def checkerboard_parameters(world):
 def rectangle_parameters(world):
     """Camera-space rectangles as rows (n, hu, hv, c.n, c.hu, c.hv, v.n, v.hu, v.hv, value),
     from the frame `worlds.shade_rectangles` uses."""
-    from .worlds import rectangle_frame
+    from ..worlds import rectangle_frame
 
     rows = []
     for rect in world.rectangles:

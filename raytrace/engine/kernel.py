@@ -1,0 +1,244 @@
+"""The compiled render (numba): pixels' means from their samplers' patterns, or from
+samples drawn by numpy, traced block by block (`raytrace.engine.blocks`).
+
+`pattern_means` is compiled once for every sampler: it calls each group's compiled
+pattern (`samplers.kernels.pattern`) through its address, a block of pixels at a time,
+so a sampler, a plugin's included, brings its own compiled pattern from its own disk
+cache and nothing here is compiled again for it (`docs/architecture.md` measures the
+compositions). Its records: the groups' layout, patterns' addresses and tables
+(`kernel_groups`), the pixels, spp, the key, the scene (`scene_record`) and the output.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from samplers import check_points
+from samplers.kernels import (available, bounded_word, drop_stale_caches, jit as _jit,
+                              pattern_addresses, pattern_at, pixel_words)
+
+from ..samples import camera_samples, sample_groups
+from .blocks import BLOCK_SAMPLES, ROWS, block_values, reduce_block
+from .params import camera_parameters, checkerboard_parameters, rectangle_parameters
+from .plan import PURPOSE_PADDING, compiled_forms, draw_groups
+
+# numba keys a kernel's cache by its own file alone; these compile in each other
+drop_stale_caches(__file__, ("*.py", "../worlds.py"), "raytrace-engine")
+
+# the scratch rows a pattern writes before padding reorders its points
+_BUFFER = 13
+
+
+@_jit(inline=True)
+def _padding_order(order, start, draws, spp):
+    """order[start:start + spp] the Fisher-Yates permutation whose step s takes the word
+    draws[s] bounded to s + 1 (`samplers.fisher_yates`)."""
+    for j in range(spp):
+        order[start + j] = j
+    for s in range(spp - 1, 0, -1):
+        r = bounded_word(draws[s], s + 1)
+        held = order[start + r]
+        order[start + r] = order[start + s]
+        order[start + s] = held
+
+
+@_jit(inline=True)
+def _pixel_rows(scratch, pixels, first, block, spp, columns):
+    """Each sample's pixel column and row into scratch rows 11 and 12."""
+    for q in range(block):
+        col = float(pixels[first + q] % columns)
+        row = float(pixels[first + q] // columns)
+        for j in range(spp):
+            scratch[11, q * spp + j] = col
+            scratch[12, q * spp + j] = row
+
+
+@_jit(inline=True)
+def _shutter(scratch, n, has_time, t_open, t_close):
+    """Row 4 from the time samples to times: scaled to the shutter, else its opening."""
+    for k in range(n):
+        scratch[4, k] = t_open + scratch[4, k] * (t_close - t_open) if has_time else t_open
+
+
+@_jit
+def _pattern_means(layout, addresses, tables, pixels, spp, key, scene, out):
+    """Mean value of each pixel's ``spp`` samples into ``out``, traced in blocks of
+    about BLOCK_SAMPLES samples, group g's points made by the compiled pattern at
+    ``addresses[g]`` from its ``tables[g]``: ``layout[g]`` = (dim, purpose, padding
+    order, then the sample rows it fills)."""
+    cam, world, rects, columns, kind, background, t_open, t_close, has_time = scene
+    key0, key1 = key
+    count = pixels.shape[0]
+    per_block = max(1, BLOCK_SAMPLES // spp)
+    scratch = np.zeros((ROWS, per_block * spp))
+    orders = np.zeros((3, per_block * spp), dtype=np.int64)
+    words = np.zeros((4, spp), dtype=np.uint64)
+    lens_padded, time_padded = False, False
+    for g in range(layout.shape[0]):
+        lens_padded = lens_padded or layout[g, 2] == 1
+        time_padded = time_padded or layout[g, 2] == 2
+    timed = has_time or t_open != 0.0
+    for first in range(0, count, per_block):
+        block = min(per_block, count - first)
+        n = block * spp
+        if lens_padded or time_padded:
+            for q in range(block):
+                pixel_words(np.uint64(pixels[first + q]), PURPOSE_PADDING, 0, spp, key0, key1, words)
+                if lens_padded:
+                    _padding_order(orders[1], q * spp, words[1], spp)
+                if time_padded:
+                    _padding_order(orders[2], q * spp, words[2], spp)
+        for g in range(layout.shape[0]):
+            pattern = pattern_at(addresses[g, 0], addresses[g, 1])
+            ints, floats = tables[g]
+            dim, purpose, order, first_row = layout[g, 0], layout[g, 1], layout[g, 2], layout[g, 3]
+            direct = order == 0
+            for d in range(dim):
+                direct = direct and layout[g, 3 + d] == first_row + d
+            if direct:
+                pattern(pixels, first, block, spp, dim, purpose, key0, key1, ints, floats,
+                        scratch[first_row:first_row + dim])
+                continue
+            pattern(pixels, first, block, spp, dim, purpose, key0, key1, ints, floats,
+                    scratch[_BUFFER:_BUFFER + dim])
+            for d in range(dim):
+                row, source = layout[g, 3 + d], _BUFFER + d
+                if order == 0:
+                    for k in range(n):
+                        scratch[row, k] = scratch[source, k]
+                    continue
+                for q in range(block):
+                    start = q * spp
+                    for j in range(spp):
+                        scratch[row, start + j] = scratch[source, start + orders[order, start + j]]
+        _shutter(scratch, n, has_time, t_open, t_close)
+        _pixel_rows(scratch, pixels, first, block, spp, columns)
+        block_values(scratch, n, cam, kind, world, rects, background, timed)
+        reduce_block(scratch, first, block, spp, out)
+
+
+@_jit
+def _sample_means(samples, pixels, time_index, scene, out):
+    """Pixel means of (P, spp, d) camera samples drawn by numpy."""
+    cam, world, rects, columns, kind, background, t_open, t_close, has_time = scene
+    count, spp = samples.shape[0], samples.shape[1]
+    per_block = max(1, BLOCK_SAMPLES // spp)
+    scratch = np.zeros((ROWS, per_block * spp))
+    lens = cam[8] != 0.0
+    timed = has_time or t_open != 0.0
+    for first in range(0, count, per_block):
+        block = min(per_block, count - first)
+        for q in range(block):
+            for j in range(spp):
+                k = q * spp + j
+                scratch[0, k] = samples[first + q, j, 0]
+                scratch[1, k] = samples[first + q, j, 1]
+                if lens:
+                    scratch[2, k] = samples[first + q, j, 2]
+                    scratch[3, k] = samples[first + q, j, 3]
+                scratch[4, k] = samples[first + q, j, time_index] if has_time else 0.0
+        _shutter(scratch, block * spp, has_time, t_open, t_close)
+        _pixel_rows(scratch, pixels, first, block, spp, columns)
+        block_values(scratch, block * spp, cam, kind, world, rects, background, timed)
+        reduce_block(scratch, first, block, spp, out)
+
+
+def kernels_loaded():
+    """Whether this process has already compiled or loaded the kernels (so a compiled
+    render costs no start-up)."""
+    return available() and bool(_pattern_means.signatures or _sample_means.signatures)
+
+
+def scene_record(scene, camera, world):
+    """The scene as the kernels read it: (camera, checkerboard, rectangles, columns,
+    world kind (0 checkerboard, 1 rectangles), background, shutter open and close,
+    whether a time group is drawn)."""
+    if world.kind == "checkerboard":
+        kind, params, rects = 0, checkerboard_parameters(world), np.zeros((0, 16))
+    else:
+        kind, params, rects = 1, np.zeros(17), rectangle_parameters(world)
+    t_open, t_close = scene.camera.shutter
+    has_time = sample_groups(scene)[-1] == 1
+    return (camera_parameters(camera), params, np.ascontiguousarray(rects), int(camera.columns),
+            kind, float(world.background), float(t_open), float(t_close), bool(has_time))
+
+
+def kernel_groups(plan):
+    """The plan's groups as `_pattern_means` reads them: layout (G, 8) int64 rows of
+    dim, purpose, padding order and the sample rows (-1 past dim); the compiled
+    patterns' addresses (G, 2); their tables, a tuple of (ints, floats)."""
+    layout = np.full((len(plan.groups), 8), -1, dtype=np.int64)
+    addresses = np.empty((len(plan.groups), 2), dtype=np.int64)
+    for g, group in enumerate(plan.groups):
+        layout[g, :3] = group.dim, group.purpose, group.order
+        layout[g, 3:3 + group.dim] = group.rows
+        addresses[g] = pattern_addresses(group.pattern.compiled())
+    return layout, addresses, tuple(group.tables for group in plan.groups)
+
+
+def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None, plan=None,
+                  key=0):
+    """A function (pixels, generator) -> pixel means through the compiled kernels; with
+    a `raytrace.engine.plan.Plan`, (pixels, None) -> pixel means drawn from the
+    streams of ``key``."""
+    if not available():
+        raise ImportError("engine='numba' needs numba (pip install numba)")
+    record = scene_record(scene, camera, world)
+    if plan is not None:
+        layout, addresses, tables = kernel_groups(plan)
+        words = (np.uint64(key & 0xFFFFFFFF), np.uint64(key >> 32))
+
+        def trace(pixels, gen=None):
+            out = np.empty(len(pixels))
+            _pattern_means(layout, addresses, tables, np.ascontiguousarray(pixels, dtype=np.int64),
+                           spp, words, record, out)
+            return out
+        return trace
+    groups = sample_groups(scene)
+    time_index = sum(groups) - 1
+
+    def means(samples, pixels):
+        out = np.empty(len(pixels))
+        _sample_means(np.ascontiguousarray(samples), np.ascontiguousarray(pixels, dtype=np.int64),
+                      time_index, record, out)
+        return out
+
+    forms = compiled_forms(sampler, strategy, groups)
+    dim = sum(groups)
+
+    def built(points, count, width):
+        return check_points(points, (count, spp, width),
+                            f"the compiled form of sampler {sampler.where} built")
+    if forms is not None and forms[0].layout == "screen":
+        # the image's draws once, from its one seed, as every numpy chunk draws them
+        form = forms[0]
+        draws = form.draw(np.random.default_rng(screen_seed), None, spp, dim)
+        resolution = (camera.columns, camera.rows)
+
+        def trace(pixels, gen=None):
+            where = np.stack([pixels % camera.columns, pixels // camera.columns], axis=1)
+            return means(built(form.build(draws, spp, dim, len(pixels), where, resolution),
+                               len(pixels), dim), pixels)
+        return trace
+    if forms is None:
+        def trace(pixels, gen):
+            return means(camera_samples(scene, sampler, spp, strategy, gen, len(pixels), pixels,
+                                        screen_seed), pixels)
+        return trace
+    if strategy == "joint":
+        def trace(pixels, gen):
+            return means(built(forms[0].points(gen, len(pixels), spp, dim), len(pixels), dim),
+                         pixels)
+        return trace
+    def trace(pixels, gen):
+        # each group built by its form from its own draws, paired by its padding order
+        samples = np.empty((len(pixels), spp, dim))
+        rows = np.arange(len(pixels))[:, None]
+        offset = 0
+        drawn = draw_groups(groups, forms, spp, strategy, gen, len(pixels))
+        for width, form, (draws, order) in zip(groups, forms, drawn):
+            points = built(form.build(draws, spp, width), len(pixels), width)
+            samples[..., offset:offset + width] = points if order is None else points[rows, order]
+            offset += width
+        return means(samples, pixels)
+    return trace
