@@ -16,6 +16,8 @@ from ._compiled import NUMBA_MIN_RAYS, choose_engine, kernel_tracer, kernels_loa
 from .camera import ThinLensCamera
 from .samples import camera_samples, check_screen_strategy, sample_groups
 from .streams import render_key, stream_samples, tile_generator, tile_pixels
+from .engine.kernel import kernel_tracer as pattern_tracer
+from .engine.plan import Plan, stream_plan as pattern_plan, stream_samples as pattern_samples
 from .worlds import shade, world_in_camera
 
 STRATEGIES = ("shuffled", "joint", "identity")
@@ -155,7 +157,8 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     kernel = None
     if choose_engine(engine, world, len(wanted) * spp) == "numba":
         tell_if_compiling()                   # a cold cache: tens of seconds, once
-        kernel = kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed, plan, key)
+        tracer = kernel_tracer if plan is not None and not isinstance(plan, Plan) else pattern_tracer
+        kernel = tracer(scene, camera, world, sampler, spp, strategy, screen_seed, plan, key)
     image = np.empty(total)
     if plan is not None:
         # per-pixel streams: any pixels in any chunks
@@ -325,12 +328,16 @@ def _render_draws(scene, sampler, spp, strategy, rng):
     # draws (seed, then key) is part of what a seed's image is: changing it changes them all
     screen_seed = int(gen.integers(0, 2**63)) if sampler.screen else None
     key = render_key(gen)
-    return _Draws(screen_seed, key, stream_plan(sampler, strategy, sample_groups(scene), spp))
+    groups = sample_groups(scene)
+    plan = pattern_plan(sampler, strategy, groups, spp) or stream_plan(sampler, strategy, groups, spp)
+    return _Draws(screen_seed, key, plan)
 
 
 def _streamed_samples(draws, pixels, spp):
     """(P, spp, d) samples of ``pixels`` (flat indices) from the streams of ``draws.plan``."""
     plan = draws.plan
+    if isinstance(plan, Plan):
+        return pattern_samples(draws.key, pixels, spp, plan)
     return stream_samples(draws.key, pixels, spp, plan.tables, plan.columns, plan.permute,
                           plan.patterns, plan.factors, plan.digits, plan.kind, plan.groups,
                           plan.base)
