@@ -1,6 +1,7 @@
-"""Counter-based sample streams (issue 26): Philox4x32-10 against its published
+"""Counter-based sample streams (issues 26, 37): Philox4x32-10 against its published
 known answers, the compiled twin against numpy, the statistics of the words, the
-render patterns they make (the audit's own checks), and tile-local rendering."""
+render patterns the samplers' stream patterns make (the audit's own checks), and
+tile-local rendering."""
 
 from __future__ import annotations
 
@@ -14,8 +15,8 @@ from scipy import stats
 
 import raytrace
 import samplers
-from raytrace.streams import stream_orders, stream_samples, tile_pixels
-from samplers import philox4x32, word_uniforms
+from raytrace.engine.plan import stream_plan, stream_samples, tile_pixels
+from samplers import fisher_yates, philox4x32, stream_words, word_uniforms
 
 M = 0xFFFFFFFF
 # Random123's known-answer vectors for Philox4x32-10 (its tests/kat_vectors; Salmon et
@@ -91,7 +92,7 @@ def test_neighbouring_pixels_samples_and_words_are_uncorrelated():
 
 @pytest.mark.parametrize("spp", [2, 3, 4])
 def test_padding_permutations_are_uniform_over_all_permutations(spp):
-    orders = stream_orders(0xDEADBEEF, np.arange(24_000), spp, 1)
+    orders = fisher_yates(stream_words(0xDEADBEEF, np.arange(24_000), spp, 1)[1])
     seen = {}
     for row in map(tuple, orders):
         seen[row] = seen.get(row, 0) + 1
@@ -101,12 +102,8 @@ def test_padding_permutations_are_uniform_over_all_permutations(spp):
 
 def _stream_patterns(spp, key, sampler, pixels=64):
     """Each pixel's (spp, 4) pattern of a render's streams (pixel x, y, lens u, v)."""
-    from raytrace._compiled import stream_plan
-
     plan = stream_plan(samplers.resolve(sampler), "shuffled", (2, 2), spp)
-    return stream_samples(key, np.arange(pixels), spp, plan.tables, plan.columns, plan.permute,
-                          plan.patterns, plan.factors, plan.digits, plan.kind, plan.groups,
-                          plan.base)
+    return stream_samples(key, np.arange(pixels), spp, plan)
 
 
 @pytest.mark.parametrize("sampler", ["jittered", "multijitter", "nrooks", "cmj", "nqueens", "pmj02",
@@ -138,14 +135,13 @@ def test_the_audit_finds_the_stream_patterns_keep_their_claims_independent_and_u
 
 
 def test_a_multijittered_stream_pattern_is_jittered_and_latin_at_every_count():
-    from raytrace.streams import multijitter_stream
-
+    form = samplers.info("multijitter").compiled.pattern
     for spp in (1, 2, 6, 7, 12, 16, 30):
         m, q = samplers.balanced_factors(spp, 2)
-        for pattern in multijitter_stream(7, np.arange(20), spp, 2):
+        for points in form.numpy(7, np.arange(20), spp, 2, 2, form.tables_for(spp, 2)):
             for axis in (0, 1):
-                assert sorted((pattern[:, axis] * spp).astype(int)) == list(range(spp))
-            assert len({(int(x * m), int(y * q)) for x, y in pattern}) == spp
+                assert sorted((points[:, axis] * spp).astype(int)) == list(range(spp))
+            assert len({(int(x * m), int(y * q)) for x, y in points}) == spp
 
 
 def test_the_numpy_and_compiled_engines_draw_the_same_stream_samples():
@@ -406,23 +402,25 @@ def test_sobol_and_halton_stream_patterns_keep_their_nets_and_strata_in_every_di
 
 def test_the_kernels_table_of_small_shuffles_is_fisher_yates():
     """Shuffles of up to 6 elements read their outcome off a table in the kernel; for
-    every size and random words it equals `raytrace.streams.fisher_yates` (and the
-    swaps, above 6)."""
-    from raytrace import _fill
-    from raytrace.streams import fisher_yates
-    from samplers.kernels import jit
+    every size and random words it equals `samplers.fisher_yates` (and the swaps,
+    above 6), as does the chain of swaps alone."""
+    from samplers.kernels import fisher_yates_words, jit, shuffle_words
 
     @jit
-    def shuffle_rows(draws, orders):
+    def shuffle_rows(draws, orders, tabled):
         for row in range(draws.shape[0]):
-            _fill._shuffle_words(orders[row], draws[row], 0, draws.shape[1])
+            if tabled:
+                shuffle_words(orders[row], draws[row], 0, draws.shape[1])
+            else:
+                fisher_yates_words(orders[row], draws[row], 0, draws.shape[1])
 
     gen = np.random.default_rng(3)
     for size in range(1, 10):
         draws = gen.integers(0, 2 ** 32, size=(3000, size), dtype=np.uint64)
-        orders = np.zeros((3000, size), dtype=np.int64)
-        shuffle_rows(draws, orders)
-        assert np.array_equal(orders, fisher_yates(draws)), size
+        for tabled in (True, False):
+            orders = np.zeros((3000, size), dtype=np.int64)
+            shuffle_rows(draws, orders, tabled)
+            assert np.array_equal(orders, fisher_yates(draws)), (size, tabled)
         if size <= 4:                       # every outcome occurs
             assert len({tuple(o) for o in orders}) == math.factorial(size)
 

@@ -43,6 +43,24 @@ def _padding_order(order, start, draws, spp):
 
 
 @_jit(inline=True)
+def _first_outside(scratch, row0, dim, n):
+    """Index d * n + k of the first value outside [0, 1) (NaN included) in rows row0 ..
+    row0 + dim - 1, else -1: a pattern's points checked as written, one reduction a
+    row (a plugin's compiled pattern is code we did not write)."""
+    for d in range(dim):
+        inside = True
+        for k in range(n):
+            v = scratch[row0 + d, k]
+            inside = inside & (v >= 0.0) & (v < 1.0)
+        if not inside:
+            for k in range(n):
+                v = scratch[row0 + d, k]
+                if not (v >= 0.0 and v < 1.0):
+                    return d * n + k
+    return -1
+
+
+@_jit(inline=True)
 def _pixel_rows(scratch, pixels, first, block, spp, columns):
     """Each sample's pixel column and row into scratch rows 11 and 12."""
     for q in range(block):
@@ -61,11 +79,13 @@ def _shutter(scratch, n, has_time, t_open, t_close):
 
 
 @_jit
-def _pattern_means(layout, addresses, tables, pixels, spp, key, scene, out):
+def _pattern_means(layout, addresses, tables, pixels, spp, key, scene, out, fault):
     """Mean value of each pixel's ``spp`` samples into ``out``, traced in blocks of
     about BLOCK_SAMPLES samples, group g's points made by the compiled pattern at
     ``addresses[g]`` from its ``tables[g]``: ``layout[g]`` = (dim, purpose, padding
-    order, then the sample rows it fills)."""
+    order, whether to check its points, then the sample rows it fills). A checked
+    point outside [0, 1) stops the render with ``fault`` = (group, pixel, sample,
+    coordinate, value)."""
     cam, world, rects, columns, kind, background, t_open, t_close, has_time = scene
     key0, key1 = key
     count = pixels.shape[0]
@@ -91,18 +111,24 @@ def _pattern_means(layout, addresses, tables, pixels, spp, key, scene, out):
         for g in range(layout.shape[0]):
             pattern = pattern_at(addresses[g, 0], addresses[g, 1])
             ints, floats = tables[g]
-            dim, purpose, order, first_row = layout[g, 0], layout[g, 1], layout[g, 2], layout[g, 3]
+            dim, purpose, order, checked = layout[g, 0], layout[g, 1], layout[g, 2], layout[g, 3]
+            first_row = layout[g, 4]
             direct = order == 0
             for d in range(dim):
-                direct = direct and layout[g, 3 + d] == first_row + d
-            if direct:
-                pattern(pixels, first, block, spp, dim, purpose, key0, key1, ints, floats,
-                        scratch[first_row:first_row + dim])
-                continue
+                direct = direct and layout[g, 4 + d] == first_row + d
+            written = first_row if direct else _BUFFER
             pattern(pixels, first, block, spp, dim, purpose, key0, key1, ints, floats,
-                    scratch[_BUFFER:_BUFFER + dim])
+                    scratch[written:written + dim])
+            bad = _first_outside(scratch, written, dim, n) if checked else -1
+            if bad >= 0:
+                d, k = bad // n, bad % n
+                fault[0], fault[1], fault[2] = g, pixels[first + k // spp], k % spp
+                fault[3], fault[4] = d, scratch[written + d, k]
+                return
+            if direct:
+                continue
             for d in range(dim):
-                row, source = layout[g, 3 + d], _BUFFER + d
+                row, source = layout[g, 4 + d], _BUFFER + d
                 if order == 0:
                     for k in range(n):
                         scratch[row, k] = scratch[source, k]
@@ -164,15 +190,19 @@ def scene_record(scene, camera, world):
 
 
 def kernel_groups(plan):
-    """The plan's groups as `_pattern_means` reads them: layout (G, 8) int64 rows of
-    dim, purpose, padding order and the sample rows (-1 past dim); the compiled
-    patterns' addresses (G, 2); their tables, a tuple of (ints, floats)."""
-    layout = np.full((len(plan.groups), 8), -1, dtype=np.int64)
+    """The plan's groups as `_pattern_means` reads them: layout (G, 9) int64 rows of
+    dim, purpose, padding order, whether its points are checked, and the sample rows
+    (-1 past dim); the compiled patterns' addresses (G, 2); their tables, a tuple of
+    (ints, floats). Every pattern but samplab's own (tested here) is checked: the
+    check costs ~0.2 ns a ray, 5 % of a uniform render."""
+    layout = np.full((len(plan.groups), 9), -1, dtype=np.int64)
     addresses = np.empty((len(plan.groups), 2), dtype=np.int64)
     for g, group in enumerate(plan.groups):
-        layout[g, :3] = group.dim, group.purpose, group.order
-        layout[g, 3:3 + group.dim] = group.rows
-        addresses[g] = pattern_addresses(group.pattern.compiled())
+        compiled = group.pattern.compiled()
+        own = compiled.py_func.__module__.startswith("samplers.kernels.")
+        layout[g, :4] = group.dim, group.purpose, group.order, not own
+        layout[g, 4:4 + group.dim] = group.rows
+        addresses[g] = pattern_addresses(compiled)
     return layout, addresses, tuple(group.tables for group in plan.groups)
 
 
@@ -189,9 +219,15 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
         words = (np.uint64(key & 0xFFFFFFFF), np.uint64(key >> 32))
 
         def trace(pixels, gen=None):
-            out = np.empty(len(pixels))
+            out, fault = np.empty(len(pixels)), np.full(5, -1.0)
             _pattern_means(layout, addresses, tables, np.ascontiguousarray(pixels, dtype=np.int64),
-                           spp, words, record, out)
+                           spp, words, record, out, fault)
+            if fault[0] >= 0:
+                g, pixel, sample, coordinate = (int(v) for v in fault[:4])
+                raise ValueError(
+                    f"the compiled pattern of sampler {sampler.where} wrote {fault[4]!r} at pixel "
+                    f"{pixel}, sample {sample}, coordinate {coordinate} of its "
+                    f"{plan.groups[g].dim}-dimensional group; a pattern must write floats in [0, 1)")
             return out
         return trace
     groups = sample_groups(scene)
