@@ -149,7 +149,7 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     check_memory(render_memory(scene, spp, workers, chunk_rays),
                  f"a render at spp = {spp} ({workers} chunks of at least {spp} rays in flight)")
     draws = _render_draws(scene, sampler, spp, strategy, rng)
-    screen_seed, key, plan = draws
+    screen_seed, key, plan = draws.screen_seed, draws.key, draws.plan
     world = world_in_camera(scene.world if world is None else world, camera)
     total = columns * rows
     x0, y0, x1, y1 = window
@@ -318,6 +318,7 @@ class _Draws(NamedTuple):
     screen_seed: int | None   # a screen sampler's one seed of the image, else None
     key: int                  # the render's Philox key (`raytrace.streams`)
     plan: object              # the `StreamPlan` of the streams, or None: tile generators
+    where: str = "a sampler"  # the sampler, as errors name it
 
 
 def _render_draws(scene, sampler, spp, strategy, rng):
@@ -330,14 +331,14 @@ def _render_draws(scene, sampler, spp, strategy, rng):
     key = render_key(gen)
     groups = sample_groups(scene)
     plan = pattern_plan(sampler, strategy, groups, spp) or stream_plan(sampler, strategy, groups, spp)
-    return _Draws(screen_seed, key, plan)
+    return _Draws(screen_seed, key, plan, f"sampler {sampler.where}")
 
 
 def _streamed_samples(draws, pixels, spp):
     """(P, spp, d) samples of ``pixels`` (flat indices) from the streams of ``draws.plan``."""
     plan = draws.plan
     if isinstance(plan, Plan):
-        return pattern_samples(draws.key, pixels, spp, plan)
+        return pattern_samples(draws.key, pixels, spp, plan, draws.where)
     return stream_samples(draws.key, pixels, spp, plan.tables, plan.columns, plan.permute,
                           plan.patterns, plan.factors, plan.digits, plan.kind, plan.groups,
                           plan.base)

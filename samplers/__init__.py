@@ -28,10 +28,10 @@ from ._poisson import poisson
 from ._qmc import first_primes, halton, halton_digits, sobol, sobol_directions, sobol_from_draws
 from ._registry import SamplerInfo, get, info, names, register, resolve, unregister
 from . import _builtin  # noqa: F401  (registers the built-in samplers)
-from ._check_form import check_form
+from ._check_form import check_form, check_pattern
 from ._source import CompiledForm, check_points
 from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
-from ._pattern import StreamPattern
+from ._pattern import NO_TABLES, StreamPattern
 from ._streams import (bounded, fisher_yates, key_words, philox4x32, stream_uniforms, stream_words,
                        word_uniforms)
 from ._bluenoise import dithered, void_and_cluster
@@ -39,7 +39,7 @@ from ._zsobol import zsobol, zsobol_joint, zsobol_plain
 from ._validate import ONE_MINUS, as_generator, available_memory, check_batch, check_int, check_memory
 
 __all__ = [
-    "StreamPattern", "fisher_yates", "stream_uniforms", "stream_words", "CompiledForm", "DISK_MAPS", "dithered", "void_and_cluster", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
+    "NO_TABLES", "StreamPattern", "check_pattern", "fisher_yates", "stream_uniforms", "stream_words", "CompiledForm", "DISK_MAPS", "dithered", "void_and_cluster", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
     "available_memory", "balanced_factors", "bounded", "check_batch", "check_form", "check_int", "check_points", "check_memory", "cmj", "cmj_patterns", "concentric_map", "disk_map",
     "fair_integers", "get", "grid4d", "halton", "info", "jittered", "key_words", "modulo_counts",
     "multijitter", "naive_map", "fibonacci_index", "generating_vector", "kronecker",

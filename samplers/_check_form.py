@@ -31,6 +31,9 @@ def check_form(name, *, counts=(1, 2, 7, 16, 64), dims=None, batches=(1, 3), see
     call it in their tests; `samplers.register` does not, as it costs a few renders'
     time.
 
+    A form with a `StreamPattern` is checked too (`check_pattern`), for every count and
+    dimension its ``tables`` serve.
+
     Examples
     --------
     >>> check_form("jittered")
@@ -69,6 +72,51 @@ def check_form(name, *, counts=(1, 2, 7, 16, 64), dims=None, batches=(1, 3), see
                                          "exactly what the sampler takes, in the same order")
                     _check_layout(name, form, form.draw(np.random.default_rng(seed), batch, n, dim),
                                   got, n, dim, batch, where)
+            if form.pattern is not None:
+                check_pattern(name, n, dim, seeds=seeds)
+
+
+def check_pattern(name, n, dim, *, seeds=(0, 1), pixels=(0, 1, 2, 1000003)):
+    """Check sampler ``name``'s `StreamPattern` for n points in dim dimensions (nothing
+    where its ``tables`` do not serve them); raise ValueError naming what differs.
+
+    For each seed (the render key) and purpose 2, 3 and 4: the numpy pattern's points of
+    ``pixels`` (flat indices) must be floats in [0, 1) of shape (pixels, n, dim); the
+    compiled pattern must write the same values bit for bit, for the block of all the
+    pixels and for each pixel alone (a pixel's points may depend on nothing but the
+    pixel: that is what makes a window of a render the same pixels as the whole); and
+    two pixels' patterns must differ (a pattern that ignores its pixel or its key
+    makes every pixel alike).
+    """
+    form = info(name).compiled
+    tables = form.pattern.tables_for(n, dim)
+    if tables is None:
+        return
+    compiled = form.pattern.compiled()
+    where = np.asarray(pixels, dtype=np.int64)
+    for key in seeds:
+        words = (np.uint64(key & 0xFFFFFFFF), np.uint64(key >> 32))
+        for purpose in (2, 3, 4):
+            case = f"n={n}, dim={dim}, key={key}, purpose={purpose}"
+            points = check_points(form.pattern.numpy(key, where, n, dim, purpose, tables),
+                                  (len(where), n, dim), f"the numpy pattern of {name!r} made")
+            whole = np.full((dim, len(where) * n), np.nan)
+            compiled(where, 0, len(where), n, dim, purpose, *words, *tables, whole)
+            alone = np.full((dim, len(where) * n), np.nan)
+            for q in range(len(where)):
+                one = np.full((dim, n), np.nan)
+                compiled(where, q, 1, n, dim, purpose, *words, *tables, one)
+                alone[:, q * n:(q + 1) * n] = one
+            expected = points.reshape(-1, dim).T
+            for what, got in (("the block of pixels", whole), ("each pixel alone", alone)):
+                if not np.array_equal(got, expected):
+                    wrong = int(np.count_nonzero(got != expected))
+                    raise ValueError(f"the compiled pattern of {name!r} writes other points than its "
+                                     f"numpy pattern for {what}: {wrong} of {got.size} values differ "
+                                     f"({case})")
+            if n * dim > 1 and np.array_equal(points[0], points[-1]):
+                raise ValueError(f"the pattern of {name!r} gives pixels 0 and {pixels[-1]} the same "
+                                 f"points ({case}): a pattern must draw from its pixel's words")
 
 
 def _check_layout(name, form, draws, built, n, dim, count, where):

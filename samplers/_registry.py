@@ -284,8 +284,10 @@ def info(name) -> SamplerInfo:
         function = load_function(name)
         summary = ((function.__doc__ or "").strip().splitlines() or [""])[0]
         point = _entry_points().get(name)
+        # a function may carry its form (a `CompiledForm`, a pattern's included)
         register(name, function, summary=summary or f"loaded from {name}",
-                 reference=name if point is None else point.value)
+                 reference=name if point is None else point.value,
+                 compiled=getattr(function, "compiled", None))
         return _REGISTRY[name]
     import difflib
 

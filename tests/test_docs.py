@@ -25,6 +25,22 @@ def test_tutorial_sampler_snippet_runs(capsys):
     assert "| rotated-grid | 16 | shuffled |" in capsys.readouterr().out
 
 
+def test_tutorial_compiled_pattern_snippet_runs_at_parity():
+    """The tutorial's plugin with a compiled pattern: its checks pass, and it renders
+    from the streams on both engines, every window the same pixels as the whole."""
+    import numpy as np
+    from raytrace import render
+    from raytrace.engine.plan import stream_plan
+
+    code = re.findall(r"```python\n(.*?)```", (DOCS / "tutorial.md").read_text(), re.S)
+    exec(compile(code[1], "tutorial.md", "exec"), {})
+    assert stream_plan(samplers.info("shifted-grid"), "shuffled", (2, 2), 16) is not None
+    whole = render("rect-defocus", "shifted-grid", 16, rng=1, engine="numpy")
+    assert np.array_equal(whole, render("rect-defocus", "shifted-grid", 16, rng=1, engine="numba"))
+    window = render("rect-defocus", "shifted-grid", 16, rng=1, engine="numba", region=(5, 3, 30, 20))
+    assert np.array_equal(window, whole[3:20, 5:30])
+
+
 def test_readme_links_every_doc_page():
     readme = (DOCS.parent / "README.md").read_text()
     for page in DOCS.glob("*.md"):

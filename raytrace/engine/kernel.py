@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from samplers import check_points
-from samplers.kernels import (available, bounded_word, drop_stale_caches, jit as _jit,
+from samplers.kernels import (PATTERN_SIGNATURE, available, bounded_word, drop_stale_caches, jit as _jit,
                               pattern_addresses, pattern_at, pixel_words)
 
 from ..samples import camera_samples, sample_groups
@@ -199,7 +199,10 @@ def kernel_groups(plan):
     addresses = np.empty((len(plan.groups), 2), dtype=np.int64)
     for g, group in enumerate(plan.groups):
         compiled = group.pattern.compiled()
-        own = compiled.py_func.__module__.startswith("samplers.kernels.")
+        if getattr(compiled, "signatures", None) is None or PATTERN_SIGNATURE.args not in compiled.signatures:
+            raise TypeError(f"the compiled pattern {compiled!r} was not compiled for the pattern "
+                            f"signature: decorate it with samplers.kernels.pattern")
+        own = (compiled.py_func.__module__ or "").startswith("samplers.kernels.")
         layout[g, :4] = group.dim, group.purpose, group.order, not own
         layout[g, 4:4 + group.dim] = group.rows
         addresses[g] = pattern_addresses(compiled)
@@ -225,7 +228,7 @@ def kernel_tracer(scene, camera, world, sampler, spp, strategy, screen_seed=None
             if fault[0] >= 0:
                 g, pixel, sample, coordinate = (int(v) for v in fault[:4])
                 raise ValueError(
-                    f"the compiled pattern of sampler {sampler.where} wrote {fault[4]!r} at pixel "
+                    f"the compiled pattern of sampler {sampler.where} wrote {float(fault[4])!r} at pixel "
                     f"{pixel}, sample {sample}, coordinate {coordinate} of its "
                     f"{plan.groups[g].dim}-dimensional group; a pattern must write floats in [0, 1)")
             return out

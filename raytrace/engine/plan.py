@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from samplers import StreamPattern, fisher_yates, padding_draws, stream_words
+from samplers import StreamPattern, check_points, fisher_yates, padding_draws, stream_words
 
 from ..samples import group_samplers
 
@@ -137,15 +137,18 @@ def padding_orders(key, pixels, spp, plan):
     return {order: fisher_yates(words[order]) for order in wanted}
 
 
-def stream_samples(key, pixels, spp, plan):
+def stream_samples(key, pixels, spp, plan, where="a sampler"):
     """(P, spp, d) camera samples of the flat pixel indices ``pixels`` from the render's
     streams, the columns those of `plan.columns` (the numpy engine's draw, number for
-    number the compiled kernel's)."""
+    number the compiled kernel's); each pattern's points checked (`samplers.check_points`),
+    ``where`` naming the sampler."""
     out = np.empty((len(pixels), spp, len(plan.columns)))
     orders = padding_orders(key, pixels, spp, plan)
     rows = np.arange(len(pixels))[:, None]
     for group in plan.groups:
-        points = group.pattern.numpy(key, pixels, spp, group.dim, group.purpose, group.tables)
+        points = check_points(group.pattern.numpy(key, pixels, spp, group.dim, group.purpose,
+                                                  group.tables),
+                              (len(pixels), spp, group.dim), f"the numpy pattern of {where} made")
         if group.order:
             points = points[rows, orders[group.order]]
         for d, row in enumerate(group.rows):

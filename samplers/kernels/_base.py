@@ -33,12 +33,16 @@ def jit(function=None, *, inline=False, signature=None):
     if numba is None:
         return function
     options = {"inline": "always"} if inline else {}
-    install_locator()
-    decorate = numba.njit(cache=True, nogil=True, fastmath=False, error_model="numpy", **options)
     if signature is not None:
-        decorate = numba.njit(signature, cache=True, nogil=True, fastmath=False,
-                              error_model="numpy", **options)
-    return decorate(function)
+        options["signature_or_function"] = signature
+    install_locator()
+    try:
+        return numba.njit(cache=True, nogil=True, fastmath=False, error_model="numpy", **options)(function)
+    except RuntimeError as exc:
+        if "no locator available" not in str(exc):
+            raise
+    # code with no source file to key a cache by (exec'd, as the tutorial's tests run it)
+    return numba.njit(cache=False, nogil=True, fastmath=False, error_model="numpy", **options)(function)
 
 
 @jit(inline=True)
