@@ -172,17 +172,39 @@ def _camera(table) -> CameraSpec:
     if not (window[2] > window[0] and window[3] > window[1]):
         raise ValueError(f"camera.film_window_mm must be [xmin, ymin, xmax, ymax] with "
                          f"xmax > xmin and ymax > ymin, got {np.asarray(window, dtype=float).tolist()}")
-    res = r.raw("resolution")
+    res = _resolution(r.raw("resolution"))
+    radius = _aperture_radius(r, focal)
+    d0, d1 = _focus(r, focal)
+    aperture = r.choice("aperture", APERTURES, "disk")
+    disk_map = r.choice("disk_map", DISK_MAPS, "concentric")
+    shutter = r.vector("shutter", 2, (0.0, 0.0))
+    if shutter[1] < shutter[0]:
+        raise ValueError(f"camera.shutter must be [open, close] with close >= open, got {np.asarray(shutter, dtype=float).tolist()}")
+    r.finish()
+    _check_view(look_from, look_at, up)
+    return CameraSpec(look_from, look_at, up, focal, window, res, radius, d0, d1,
+                      aperture, disk_map, shutter)
+
+
+def _resolution(res):
     if (not isinstance(res, list) or len(res) != 2
             or any(isinstance(v, bool) or not isinstance(v, int) or v < 1 for v in res)):
         raise ValueError(f"camera.resolution must be [columns, rows] of positive integers, got {res!r}")
+    return res[0], res[1]
+
+
+def _aperture_radius(r, focal):
+    """The lens radius in mm, from f_number or aperture_radius_mm (not both)."""
     if r.has("f_number") and r.has("aperture_radius_mm"):
         raise ValueError("camera: give f_number or aperture_radius_mm, not both")
     if r.has("f_number"):
         n = r.number("f_number", minimum=0.0)
-        radius = 0.0 if n == 0 else focal / (2.0 * n)
-    else:
-        radius = r.number("aperture_radius_mm", 0.0, minimum=0.0)
+        return 0.0 if n == 0 else focal / (2.0 * n)
+    return r.number("aperture_radius_mm", 0.0, minimum=0.0)
+
+
+def _focus(r, focal):
+    """(focus distance d0 in m, film distance d1 in mm), from either (not both)."""
     if r.has("focus_distance_m") and r.has("film_distance_mm"):
         raise ValueError("camera: give focus_distance_m or film_distance_mm, not both")
     if r.has("film_distance_mm"):
@@ -190,31 +212,25 @@ def _camera(table) -> CameraSpec:
         if d1 < focal:
             raise ValueError(f"camera.film_distance_mm must be >= focal_length_mm = {focal} "
                              f"(a film nearer than F focuses nothing in front), got {d1}")
-        d0 = math.inf if d1 == focal else focal * d1 / (d1 - focal) / 1000.0
-    elif r.has("focus_distance_m"):
+        return (math.inf if d1 == focal else focal * d1 / (d1 - focal) / 1000.0), d1
+    if r.has("focus_distance_m"):
         d0 = r.number("focus_distance_m", allow_inf=True, above=0.0)
         if d0 * 1000.0 <= focal:
             raise ValueError(f"camera.focus_distance_m must exceed the focal length "
                              f"{focal / 1000} m (d1 = F d0 / (d0 - F) would be infinite or "
                              f"negative), got {d0}")
-        d1 = focal if math.isinf(d0) else focal * d0 * 1000.0 / (d0 * 1000.0 - focal)
-    else:
-        raise ValueError("camera.focus_distance_m or camera.film_distance_mm is required "
-                         "(focus_distance_m = \"inf\" for a pinhole at the focal length)")
-    aperture = r.choice("aperture", APERTURES, "disk")
-    disk_map = r.choice("disk_map", DISK_MAPS, "concentric")
-    shutter = r.vector("shutter", 2, (0.0, 0.0))
-    if shutter[1] < shutter[0]:
-        raise ValueError(f"camera.shutter must be [open, close] with close >= open, got {np.asarray(shutter, dtype=float).tolist()}")
-    r.finish()
+        return d0, (focal if math.isinf(d0) else focal * d0 * 1000.0 / (d0 * 1000.0 - focal))
+    raise ValueError("camera.focus_distance_m or camera.film_distance_mm is required "
+                     "(focus_distance_m = \"inf\" for a pinhole at the focal length)")
+
+
+def _check_view(look_from, look_at, up):
     eye, target = np.array(look_from), np.array(look_at)
     if np.allclose(eye, target):
         raise ValueError("camera.look_at must differ from camera.look_from")
     w = (eye - target) / np.linalg.norm(eye - target)
     if np.linalg.norm(np.cross(up, w)) < 1e-12:
         raise ValueError("camera.up must not be parallel to the view direction")
-    return CameraSpec(look_from, look_at, up, focal, window, (res[0], res[1]), radius, d0, d1,
-                      aperture, disk_map, shutter)
 
 
 def _checkerboard(r: _Reader) -> Checkerboard:

@@ -68,34 +68,51 @@ def _camera_block(s0, s1, s2, s3, n, col, row, cam, ox, oy, dir_x, dir_y):
         ox[j] = 0.0
         oy[j] = 0.0
     if aperture == 1.0:
-        for j in range(n):
-            ox[j] = s2[j] * (2.0 * radius) - radius
-            oy[j] = s3[j] * (2.0 * radius) - radius
+        _square_lens(s2, s3, n, radius, ox, oy)
     elif aperture == 2.0:
-        # samplers._disk.concentric_map: phi = pi/4 (b/a) on the wide wedges and
-        # pi/2 - pi/4 (a/b) on the tall ones, where cos and sin swap roles
-        for j in range(n):
-            a = 2.0 * s2[j] - 1.0
-            b = 2.0 * s3[j] - 1.0
-            wide = abs(a) > abs(b)
-            r = a if wide else b
-            x = (math.pi / 4.0) * ((b if wide else a) / (a if wide else b))
-            x = 0.0 if r == 0.0 else x
-            c = _cos_quarter(x)
-            sn = _sin_quarter(x)
-            ox[j] = r * (c if wide else sn) * radius
-            oy[j] = r * (sn if wide else c) * radius
+        _concentric_lens(s2, s3, n, radius, ox, oy)
     elif aperture == 3.0:
-        for j in range(n):
-            r = math.sqrt(s2[j])
-            phi = 2.0 * math.pi * s3[j]
-            ox[j] = r * math.cos(phi) * radius
-            oy[j] = r * math.sin(phi) * radius
+        _polar_lens(s2, s3, n, radius, ox, oy)
     if aperture != 0.0 and finite_focus == 1.0:
         for j in range(n):
             dir_x[j] = dir_x[j] - ox[j]
             dir_y[j] = dir_y[j] - oy[j]
     return -d1 * scale
+
+
+@_jit(inline=True)
+def _square_lens(s2, s3, n, radius, ox, oy):
+    """Lens points on the square aperture."""
+    for j in range(n):
+        ox[j] = s2[j] * (2.0 * radius) - radius
+        oy[j] = s3[j] * (2.0 * radius) - radius
+
+
+@_jit(inline=True)
+def _concentric_lens(s2, s3, n, radius, ox, oy):
+    """Lens points by `samplers._disk.concentric_map`: phi = pi/4 (b/a) on the wide
+    wedges and pi/2 - pi/4 (a/b) on the tall ones, where cos and sin swap roles."""
+    for j in range(n):
+        a = 2.0 * s2[j] - 1.0
+        b = 2.0 * s3[j] - 1.0
+        wide = abs(a) > abs(b)
+        r = a if wide else b
+        x = (math.pi / 4.0) * ((b if wide else a) / (a if wide else b))
+        x = 0.0 if r == 0.0 else x
+        c = _cos_quarter(x)
+        sn = _sin_quarter(x)
+        ox[j] = r * (c if wide else sn) * radius
+        oy[j] = r * (sn if wide else c) * radius
+
+
+@_jit(inline=True)
+def _polar_lens(s2, s3, n, radius, ox, oy):
+    """Lens points by the polar map (r = sqrt(u), phi = 2 pi v)."""
+    for j in range(n):
+        r = math.sqrt(s2[j])
+        phi = 2.0 * math.pi * s3[j]
+        ox[j] = r * math.cos(phi) * radius
+        oy[j] = r * math.sin(phi) * radius
 
 
 @_jit

@@ -82,65 +82,86 @@ def _shutter(scratch, n, has_time, t_open, t_close):
 def _pattern_means(layout, addresses, tables, pixels, spp, key, scene, out, fault):
     """Mean value of each pixel's ``spp`` samples into ``out``, traced in blocks of
     about BLOCK_SAMPLES samples, group g's points made by the compiled pattern at
-    ``addresses[g]`` from its ``tables[g]``: ``layout[g]`` = (dim, purpose, padding
-    order, whether to check its points, then the sample rows it fills). A checked
-    point outside [0, 1) stops the render with ``fault`` = (group, pixel, sample,
-    coordinate, value)."""
+    ``addresses[g]`` from its ``tables[g]`` (``layout[g]``: `kernel_groups`). A
+    checked point outside [0, 1) stops the render with ``fault`` = (group, pixel,
+    sample, coordinate, value)."""
     cam, world, rects, columns, kind, background, t_open, t_close, has_time = scene
-    key0, key1 = key
-    count = pixels.shape[0]
     per_block = max(1, BLOCK_SAMPLES // spp)
     scratch = np.zeros((ROWS, per_block * spp))
     orders = np.zeros((3, per_block * spp), dtype=np.int64)
     words = np.zeros((4, spp), dtype=np.uint64)
-    lens_padded, time_padded = False, False
-    for g in range(layout.shape[0]):
-        lens_padded = lens_padded or layout[g, 2] == 1
-        time_padded = time_padded or layout[g, 2] == 2
+    lens_padded, time_padded = _padded(layout)
     timed = has_time or t_open != 0.0
-    for first in range(0, count, per_block):
-        block = min(per_block, count - first)
-        n = block * spp
+    for first in range(0, pixels.shape[0], per_block):
+        block = min(per_block, pixels.shape[0] - first)
         if lens_padded or time_padded:
-            for q in range(block):
-                pixel_words(np.uint64(pixels[first + q]), PURPOSE_PADDING, 0, spp, key0, key1, words)
-                if lens_padded:
-                    _padding_order(orders[1], q * spp, words[1], spp)
-                if time_padded:
-                    _padding_order(orders[2], q * spp, words[2], spp)
+            _block_orders(pixels, first, block, spp, key, lens_padded, time_padded, words, orders)
         for g in range(layout.shape[0]):
-            pattern = pattern_at(addresses[g, 0], addresses[g, 1])
-            ints, floats = tables[g]
-            dim, purpose, order, checked = layout[g, 0], layout[g, 1], layout[g, 2], layout[g, 3]
-            first_row = layout[g, 4]
-            direct = order == 0
-            for d in range(dim):
-                direct = direct and layout[g, 4 + d] == first_row + d
-            written = first_row if direct else _BUFFER
-            pattern(pixels, first, block, spp, dim, purpose, key0, key1, ints, floats,
-                    scratch[written:written + dim])
-            bad = _first_outside(scratch, written, dim, n) if checked else -1
+            bad = _draw_group(layout[g], addresses[g], tables[g], pixels, first, block, spp, key,
+                              scratch, orders)
             if bad >= 0:
-                d, k = bad // n, bad % n
-                fault[0], fault[1], fault[2] = g, pixels[first + k // spp], k % spp
-                fault[3], fault[4] = d, scratch[written + d, k]
+                _record_fault(fault, g, bad, layout[g], pixels, first, block * spp, spp, scratch)
                 return
-            if direct:
-                continue
-            for d in range(dim):
-                row, source = layout[g, 4 + d], _BUFFER + d
-                if order == 0:
-                    for k in range(n):
-                        scratch[row, k] = scratch[source, k]
-                    continue
-                for q in range(block):
-                    start = q * spp
-                    for j in range(spp):
-                        scratch[row, start + j] = scratch[source, start + orders[order, start + j]]
-        _shutter(scratch, n, has_time, t_open, t_close)
+        _shutter(scratch, block * spp, has_time, t_open, t_close)
         _pixel_rows(scratch, pixels, first, block, spp, columns)
-        block_values(scratch, n, cam, kind, world, rects, background, timed)
+        block_values(scratch, block * spp, cam, kind, world, rects, background, timed)
         reduce_block(scratch, first, block, spp, out)
+
+
+@_jit(inline=True)
+def _padded(layout):
+    """Whether any group takes the lens padding permutation, and the time one."""
+    lens, time = False, False
+    for g in range(layout.shape[0]):
+        lens = lens or layout[g, 2] == 1
+        time = time or layout[g, 2] == 2
+    return lens, time
+
+
+@_jit(inline=True)
+def _block_orders(pixels, first, block, spp, key, lens, time, words, orders):
+    """The block's padding permutations from purpose 1: word 1 the lens one's draws,
+    word 2 the time one's (rows 1 and 2 of ``orders``)."""
+    for q in range(block):
+        pixel_words(np.uint64(pixels[first + q]), PURPOSE_PADDING, 0, spp, key[0], key[1], words)
+        if lens:
+            _padding_order(orders[1], q * spp, words[1], spp)
+        if time:
+            _padding_order(orders[2], q * spp, words[2], spp)
+
+
+@_jit(inline=True)
+def _draw_group(layout, address, tables, pixels, first, block, spp, key, scratch, orders):
+    """One group's points for the block into its sample rows: straight where they are
+    consecutive rows in index order, else through the buffer rows and the group's
+    padding permutation. Returns `_first_outside` of a checked group's points, else -1."""
+    dim, purpose, order, checked, direct = layout[0], layout[1], layout[2], layout[3], layout[4]
+    written = layout[5] if direct else _BUFFER
+    n = block * spp
+    ints, floats = tables
+    pattern = pattern_at(address[0], address[1])
+    pattern(pixels, first, block, spp, dim, purpose, key[0], key[1], ints, floats,
+            scratch[written:written + dim])
+    bad = _first_outside(scratch, written, dim, n) if checked else -1
+    if bad >= 0 or direct:
+        return bad
+    for d in range(dim):
+        row, source = layout[5 + d], _BUFFER + d
+        for q in range(block):
+            start = q * spp
+            for j in range(spp):
+                at = start + (orders[order, start + j] if order else j)
+                scratch[row, start + j] = scratch[source, at]
+    return -1
+
+
+@_jit(inline=True)
+def _record_fault(fault, g, bad, layout, pixels, first, n, spp, scratch):
+    """fault = (group, pixel, sample, coordinate, value) of the point ``bad``."""
+    d, k = bad // n, bad % n
+    written = layout[5] if layout[4] else _BUFFER
+    fault[0], fault[1], fault[2] = g, pixels[first + k // spp], k % spp
+    fault[3], fault[4] = d, scratch[written + d, k]
 
 
 @_jit
@@ -190,12 +211,13 @@ def scene_record(scene, camera, world):
 
 
 def kernel_groups(plan):
-    """The plan's groups as `_pattern_means` reads them: layout (G, 9) int64 rows of
-    dim, purpose, padding order, whether its points are checked, and the sample rows
-    (-1 past dim); the compiled patterns' addresses (G, 2); their tables, a tuple of
-    (ints, floats). Every pattern but samplab's own (tested here) is checked: the
-    check costs ~0.2 ns a ray, 5 % of a uniform render."""
-    layout = np.full((len(plan.groups), 9), -1, dtype=np.int64)
+    """The plan's groups as `_pattern_means` reads them: layout (G, 10) int64 rows of
+    dim, purpose, padding order (0 none, 1 the lens one, 2 the time one), whether its
+    points are checked, whether they go straight to their rows (consecutive rows, no
+    padding), then the sample rows (-1 past dim); the compiled patterns' addresses (G,
+    2); their tables, a tuple of (ints, floats). Every pattern but samplab's own (tested
+    here) is checked: the check costs ~0.2 ns a ray, 5 % of a uniform render."""
+    layout = np.full((len(plan.groups), 10), -1, dtype=np.int64)
     addresses = np.empty((len(plan.groups), 2), dtype=np.int64)
     for g, group in enumerate(plan.groups):
         compiled = group.pattern.compiled()
@@ -203,8 +225,9 @@ def kernel_groups(plan):
             raise TypeError(f"the compiled pattern {compiled!r} was not compiled for the pattern "
                             f"signature: decorate it with samplers.kernels.pattern")
         own = (compiled.py_func.__module__ or "").startswith("samplers.kernels.")
-        layout[g, :4] = group.dim, group.purpose, group.order, not own
-        layout[g, 4:4 + group.dim] = group.rows
+        direct = group.order == 0 and group.rows == tuple(range(group.rows[0], group.rows[0] + group.dim))
+        layout[g, :5] = group.dim, group.purpose, group.order, not own, direct
+        layout[g, 5:5 + group.dim] = group.rows
         addresses[g] = pattern_addresses(compiled)
     return layout, addresses, tuple(group.tables for group in plan.groups)
 

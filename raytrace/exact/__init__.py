@@ -68,21 +68,27 @@ def reference(scene, *, pair_budget=None, estimate_spp=256, scrambles=8, rng=0, 
     if world.kind == "checkerboard" and camera.pinhole:
         return checkerboard_pinhole(camera, world, pair_budget)
     if world.kind == "rectangles":
-        shutter = scene.camera.shutter
-        rects = camera_rectangles(camera, world, shutter)
-        still = not world.moving or shutter[1] == shutter[0]
-        if rects is not None:
-            moving = any(r["vx"] or r["vy"] for r in rects)
-            square = camera.pinhole or scene.camera.aperture == "square"
-            if not moving and square:
-                return rectangles_static(camera, world, rects)
-            if not moving:
-                image = rectangles_disk(camera, world, rects)
-                return Reference(image, np.zeros(image.shape), True, "exact-rectangles-disk")
-            if moving and camera.pinhole:
-                return rectangles_moving(camera, world, rects, shutter)
-        if camera.pinhole and still:
-            exact = rectangles_pinhole(camera, world, shutter[0])
-            if exact is not None:
-                return exact
+        exact = _exact_rectangles(scene, camera, world)
+        if exact is not None:
+            return exact
     return estimate(scene, spp=estimate_spp, scrambles=scrambles, rng=rng, progress=progress)
+
+
+def _exact_rectangles(scene, camera, world):
+    """The exact reference of a rectangles scene where one route gives it, else None."""
+    shutter = scene.camera.shutter
+    rects = camera_rectangles(camera, world, shutter)
+    still = not world.moving or shutter[1] == shutter[0]
+    if rects is not None:
+        moving = any(r["vx"] or r["vy"] for r in rects)
+        square = camera.pinhole or scene.camera.aperture == "square"
+        if not moving and square:
+            return rectangles_static(camera, world, rects)
+        if not moving:
+            image = rectangles_disk(camera, world, rects)
+            return Reference(image, np.zeros(image.shape), True, "exact-rectangles-disk")
+        if camera.pinhole:
+            return rectangles_moving(camera, world, rects, shutter)
+    if camera.pinhole and still:
+        return rectangles_pinhole(camera, world, shutter[0])
+    return None

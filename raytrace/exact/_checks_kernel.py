@@ -70,6 +70,49 @@ def _film_area(xs, ys, count, frame, d1):
     return 0.5 * abs(total)
 
 
+@jit(inline=True)
+def _row_sums(xs, ys, n, j, rows, frame, d1, jacobian, values01, lattice, tx, ty, work):
+    """(value x film area, film area) summed over the checks of row j that the clipped
+    footprint (xs, ys, n vertices, spanning ``rows`` = (bmin, bmax)) covers; ``tx``,
+    ``ty`` and ``work``'s rows are work space."""
+    bmin, bmax = rows
+    v0, v1 = values01
+    xo, yo = lattice[0], lattice[1]
+    sx, sy, cx, cy = work[0], work[1], work[2], work[3]
+    z0, za, zb = frame[6], frame[7], frame[8]
+    y0, y1 = j - yo, j + 1.0 - yo
+    m = _clip(xs, ys, n, 0.0, 1.0, y1, tx, ty)
+    m = _clip(tx, ty, m, 0.0, -1.0, -y0, sx, sy)
+    if m < 3:
+        return 0.0, 0.0
+    amin, amax = math.inf, -math.inf
+    for v in range(m):
+        amin, amax = min(amin, sx[v]), max(amax, sx[v])
+    left, right = math.inf, -math.inf            # checks [i, i+1] wholly inside
+    if bmin <= y0 and y1 <= bmax:
+        l0, r0 = _section(xs, ys, n, y0)
+        l1, r1 = _section(xs, ys, n, y1)
+        left, right = max(l0, l1), min(r0, r1)
+    values, areas = 0.0, 0.0
+    for i in range(int(math.floor(amin + xo)), int(math.ceil(amax + xo))):
+        value = v0 if (i + j) % 2 == 0 else v1
+        x0, x1 = i - xo, i + 1.0 - xo
+        if left <= x0 and x1 <= right:
+            # film area of the projected square: jacobian * int int depth^-3
+            z_ac = z0 + za * x0 + zb * y0
+            z_ad = z_ac + zb
+            z_bc = z_ac + za
+            z_bd = z_bc + zb
+            area = jacobian * (z_ad + z_bc) / (2.0 * z_ac * z_ad * z_bc * z_bd)
+        else:
+            k = _clip(sx, sy, m, 1.0, 0.0, x1, cx, cy)
+            k = _clip(cx, cy, k, -1.0, 0.0, -x0, tx, ty)
+            area = _film_area(tx, ty, k, frame, d1) if k >= 3 else 0.0
+        values += value * area
+        areas += area
+    return values, areas
+
+
 @jit
 def sum_checks_rows(polys, counts, frame, d1, jacobian, v0, v1, limits, lattice, value_sum,
                     area_sum):
@@ -84,9 +127,7 @@ def sum_checks_rows(polys, counts, frame, d1, jacobian, v0, v1, limits, lattice,
     """
     xs, ys = np.empty(_SLOTS), np.empty(_SLOTS)
     tx, ty = np.empty(_SLOTS), np.empty(_SLOTS)
-    sx, sy = np.empty(_SLOTS), np.empty(_SLOTS)
-    cx, cy = np.empty(_SLOTS), np.empty(_SLOTS)
-    z0, za, zb = frame[6], frame[7], frame[8]
+    work = np.empty((4, _SLOTS))                      # the row's and a check's clipped polygons
     xo, yo = lattice[0], lattice[1]
     for p in range(polys.shape[0]):
         n = counts[p]
@@ -106,34 +147,9 @@ def sum_checks_rows(polys, counts, frame, d1, jacobian, v0, v1, limits, lattice,
             bmin, bmax = min(bmin, ys[v]), max(bmax, ys[v])
         values, areas = 0.0, 0.0
         for j in range(int(math.floor(bmin + yo)), int(math.floor(bmax + yo)) + 1):
-            y0, y1 = j - yo, j + 1.0 - yo
-            m = _clip(xs, ys, n, 0.0, 1.0, y1, tx, ty)
-            m = _clip(tx, ty, m, 0.0, -1.0, -y0, sx, sy)
-            if m < 3:
-                continue
-            amin, amax = math.inf, -math.inf
-            for v in range(m):
-                amin, amax = min(amin, sx[v]), max(amax, sx[v])
-            left, right = math.inf, -math.inf            # checks [i, i+1] wholly inside
-            if bmin <= y0 and y1 <= bmax:
-                l0, r0 = _section(xs, ys, n, y0)
-                l1, r1 = _section(xs, ys, n, y1)
-                left, right = max(l0, l1), min(r0, r1)
-            for i in range(int(math.floor(amin + xo)), int(math.ceil(amax + xo))):
-                value = v0 if (i + j) % 2 == 0 else v1
-                x0, x1 = i - xo, i + 1.0 - xo
-                if left <= x0 and x1 <= right:
-                    # film area of the projected square: jacobian * int int depth^-3
-                    z_ac = z0 + za * x0 + zb * y0
-                    z_ad = z_ac + zb
-                    z_bc = z_ac + za
-                    z_bd = z_bc + zb
-                    area = jacobian * (z_ad + z_bc) / (2.0 * z_ac * z_ad * z_bc * z_bd)
-                else:
-                    k = _clip(sx, sy, m, 1.0, 0.0, x1, cx, cy)
-                    k = _clip(cx, cy, k, -1.0, 0.0, -x0, tx, ty)
-                    area = _film_area(tx, ty, k, frame, d1) if k >= 3 else 0.0
-                values += value * area
-                areas += area
+            row_values, row_areas = _row_sums(xs, ys, n, j, (bmin, bmax), frame, d1, jacobian,
+                                              (v0, v1), lattice, tx, ty, work)
+            values += row_values
+            areas += row_areas
         value_sum[p] = values
         area_sum[p] = areas
