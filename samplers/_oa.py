@@ -8,8 +8,10 @@ from math import isqrt
 import numpy as np
 
 from ._galois import field_tables, prime_power
+from ._pattern import NO_TABLES, StreamPattern
 from ._source import CompiledForm
 from ._permutations import compiled_decode, permutation_draws, permutations_from_draws
+from ._streams import fisher_yates, stream_words, word_uniforms
 from ._validate import as_generator, check_batch, check_int, finish
 
 VARIANTS = ("multi-jittered", "jittered")
@@ -83,7 +85,7 @@ def oa_build(draws, n, dim):
     """The points of `oa` from its draws (`oa_draws`), (count, n, dim)."""
     codes_levels, codes_offsets, uniforms = draws
     if n == 1:
-        return finish(uniforms.copy(), len(uniforms))
+        return oa_from_permutations(None, None, uniforms)
     s = isqrt(n)
     levels = permutations_from_draws(codes_levels, s)
     offsets = None if codes_offsets is None else permutations_from_draws(codes_offsets, s)
@@ -103,8 +105,12 @@ def oa_from_permutations(levels, offsets, uniforms):
     offsets per column and coarse stratum (None: the 'jittered' variant) and
     ``uniforms`` (count, n, dim), n = s^2 >= 4. Run r's coordinate j is
     ``(levels[j, a] s + offsets[j, a, t] + u) / n`` (``(levels[j, a] + u) / s``
-    jittered), a = the run's level in column j of the Bose array, t its rank there."""
+    jittered), a = the run's level in column j of the Bose array, t its rank there.
+    For n = 1 (no array: one point) the points are the uniforms, and the permutations
+    are not read."""
     count, n, dim = uniforms.shape
+    if n == 1:
+        return finish(uniforms.copy(), count)
     s = isqrt(n)
     array, rank = _runs(s, dim)
     points = np.empty_like(uniforms)
@@ -202,5 +208,58 @@ def _compiled_build(draws, n, dim):
     return oa_points(levels, offsets, uniforms, array, rank, s, multi)
 
 
-OA_FORM = CompiledForm(_checked_draws("multi-jittered"), _compiled_build, stream="oa")
-OA_JITTERED_FORM = CompiledForm(_checked_draws("jittered"), _compiled_build, stream="oa-jittered")
+def _stream_points(key, pixels, n, dim, purpose, multi):
+    """A render's orthogonal array points (P, n, dim), 'multi-jittered' or 'jittered'
+    (``multi`` False), built by `oa_from_permutations` from the words of ``purpose``:
+    the counter (i, pixel, purpose, h) serves the pair of columns 2h and 2h + 1, its
+    words 0 and 1 the uniforms of run i in those columns, its words 2 and 3 their
+    Fisher-Yates draws. Column c's draw at run i = a s + t is the draw at step t
+    (t >= 1) of coarse stratum a's fine-offset permutation, and the draw at run t s
+    (which no offset step reads) that at step t of the column's level permutation."""
+    count = len(pixels)
+    uniforms = np.empty((count, n, dim))
+    draws = np.empty((count, dim, n), dtype=np.uint64)
+    for pair in range((dim + 1) // 2):
+        words = stream_words(key, pixels, n, purpose, pair)
+        for c in range(2 * pair, min(2 * pair + 2, dim)):
+            uniforms[..., c] = word_uniforms(words[c - 2 * pair])
+            draws[:, c] = words[2 + c - 2 * pair]
+    if n == 1:
+        return oa_from_permutations(None, None, uniforms)
+    s = isqrt(n)
+    grid = draws.reshape(count, dim, s, s)
+    levels = fisher_yates(np.ascontiguousarray(grid[..., 0]))
+    offsets = fisher_yates(grid) if multi else None
+    return oa_from_permutations(levels, offsets, uniforms)
+
+
+def _oa_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's multi-jittered orthogonal array points (`_stream_points`)."""
+    return _stream_points(key, pixels, spp, dim, purpose, True)
+
+
+def _oa_jittered_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's jittered orthogonal array points (`_stream_points`; the offsets'
+    draws are made and not read)."""
+    return _stream_points(key, pixels, spp, dim, purpose, False)
+
+
+def _oa_tables(n, dim):
+    """ints (n, 2 dim): the Bose array (`oa_runs`), then each run's rank in its coarse
+    stratum, column by column (zeros for n = 1, which has no array); None where `oa`
+    refuses (n, dim): n no square of a prime power, or dim > s + 1."""
+    if not oa_accepts(n) or (n > 1 and dim > isqrt(n) + 1):
+        return None
+    if n == 1:
+        return np.zeros((1, 2 * dim), dtype=np.int64), NO_TABLES[1]
+    array, rank = oa_runs(isqrt(n), dim)
+    return np.concatenate([array, rank], axis=1).astype(np.int64), NO_TABLES[1]
+
+
+OA_FORM = CompiledForm(_checked_draws("multi-jittered"), _compiled_build, stream="oa",
+                       pattern=StreamPattern("samplers.kernels._oa:oa_pattern", _oa_pattern,
+                                             _oa_tables))
+OA_JITTERED_FORM = CompiledForm(
+    _checked_draws("jittered"), _compiled_build, stream="oa-jittered",
+    pattern=StreamPattern("samplers.kernels._oa:oa_jittered_pattern", _oa_jittered_pattern,
+                          _oa_tables))
