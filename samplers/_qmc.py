@@ -10,7 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ._pattern import NO_TABLES, StreamPattern
 from ._source import CompiledForm
+from ._streams import bounded, fisher_yates, stream_words
 from ._validate import as_generator, check_batch, check_int, finish
 
 _TWO32 = 2.0**32
@@ -297,22 +299,95 @@ def _halton_draws(gen, count, n, dim):
     return draws
 
 
+def _halton_weights(base, positions):
+    """The digit weights base^-(l + 1), l < positions, float64."""
+    return float(base) ** -(np.arange(positions) + 1.0)
+
+
 def _halton_build(draws, n, dim):
+    """`halton`'s points (count, n, dim) from its draws (`_halton_draws`): per dimension
+    the digit permutations (count, explicit, base) of the positions that vary below n
+    and the random digits (count, positions - explicit) of the rest.
+
+    Point i's coordinate is the sum of its permuted digits' weights position by
+    position, the largest weight first, plus the random digits' weights summed in the
+    same order: a fixed order of additions, which compiled code repeats bit for bit
+    (`samplers.kernels._qmc.halton_pattern`; a matrix product would sum in the order
+    of whichever BLAS numpy has).
+    """
     count = len(draws[0][0])
     index = np.arange(n)
     points = np.empty((count, n, dim))
     for axis, (base, (perms, tail_digits)) in enumerate(zip(_first_primes(dim), draws)):
         positions, explicit = _halton_digits(base, n)
-        weights = float(base) ** -(np.arange(positions) + 1.0)
-        # One-hot digit matrix: point i picks perms[l, digit_l(i)] at every position l,
-        # so all points of all patterns come out of one (count, L*b) @ (L*b, n) product.
-        digits = (index[:, None] // base ** np.arange(explicit)) % base        # (n, L)
-        onehot = (digits.T[:, None, :] == np.arange(base)[None, :, None])       # (L, b, n)
-        contrib = (perms * weights[:explicit, None]).reshape(count, explicit * base)
-        points[..., axis] = contrib @ onehot.reshape(explicit * base, n).astype(np.float64)
-        points[..., axis] += (tail_digits @ weights[explicit:])[:, None]
+        weights = _halton_weights(base, positions)
+        # each permuted digit's weight taken once, then gathered by point i's digits
+        scaled = perms * weights[:explicit, None]
+        value = np.take(scaled[:, 0], index % base, axis=1)
+        for position in range(1, explicit):
+            value += np.take(scaled[:, position], (index // base ** position) % base, axis=1)
+        rest = np.zeros(count)
+        for m in range(positions - explicit):
+            rest += tail_digits[:, m] * weights[explicit + m]
+        points[..., axis] = value + rest[:, None]
     return finish(points, count)
 
 
-SOBOL_FORM = CompiledForm(_sobol_draws, _sobol_build, stream="sobol")
-HALTON_FORM = CompiledForm(_halton_draws, _halton_build, stream="halton")
+def _sobol_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's scrambled Sobol points, built by `sobol_from_draws`: dimension d's
+    scramble column c takes the bits under its diagonal from word 0 of the counter
+    (c, pixel, purpose, d), its digital shift is word 1 of (0, pixel, purpose, d)."""
+    bits = max((spp - 1).bit_length(), 1)
+    below = np.empty((len(pixels), dim, bits), dtype=np.uint64)
+    shift = np.empty((len(pixels), dim), dtype=np.uint64)
+    for d in range(dim):
+        words = stream_words(key, pixels, bits, purpose, d)
+        below[:, d] = words[0]
+        shift[:, d] = words[1][:, 0]
+    return sobol_from_draws(below, shift, spp)
+
+
+def _sobol_tables(n, dim):
+    """ints (dim, bits): the direction numbers `sobol` scrambles (`sobol_directions`);
+    None past its 21201 dimensions."""
+    if dim > 21201:
+        return None
+    return sobol_directions(dim, max((n - 1).bit_length(), 1)).astype(np.int64), NO_TABLES[1]
+
+
+def _halton_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's scrambled Halton points, built by `_halton_build`: dimension d (base b,
+    the d-th prime) takes word 0 of the counter (l b + t, pixel, purpose, d) as the draw
+    at step t of the Fisher-Yates permutation of position l's digits, and word
+    1 + m % 3 of the counter (m // 3, pixel, purpose, d), bounded to b, as its m-th
+    random digit past the positions that vary below spp."""
+    count = len(pixels)
+    draws = []
+    for d, base in enumerate(_first_primes(dim)):
+        positions, explicit = _halton_digits(base, spp)
+        tail = positions - explicit
+        words = stream_words(key, pixels, max(explicit * base, (tail + 2) // 3), purpose, d)
+        perms = fisher_yates(words[0][:, :explicit * base].reshape(count, explicit, base))
+        m = np.arange(tail)
+        draws.append((perms, bounded(words[1 + m % 3, :, m // 3].T, base)))
+    return _halton_build(draws, spp, dim)
+
+
+def _halton_tables(n, dim):
+    """ints (dim, 3): each dimension's base, digit positions and positions that vary
+    below n (`halton_digits`); floats (dim, 53): its digit weights base^-(l + 1), zero
+    past its positions (base 2 has the most, 53)."""
+    bases = _first_primes(dim)
+    rows = np.array([(base, *_halton_digits(base, n)) for base in bases], dtype=np.int64)
+    weights = np.zeros((dim, 53))
+    for d, (base, positions, _) in enumerate(rows):
+        weights[d, :positions] = _halton_weights(int(base), int(positions))
+    return rows, weights
+
+
+SOBOL_FORM = CompiledForm(_sobol_draws, _sobol_build, stream="sobol",
+                          pattern=StreamPattern("samplers.kernels._qmc:sobol_pattern",
+                                                _sobol_pattern, _sobol_tables))
+HALTON_FORM = CompiledForm(_halton_draws, _halton_build, stream="halton",
+                           pattern=StreamPattern("samplers.kernels._qmc:halton_pattern",
+                                                 _halton_pattern, _halton_tables))
