@@ -13,7 +13,9 @@ from functools import lru_cache
 import numpy as np
 
 from ._owen import reverse_bits
+from ._pattern import NO_TABLES, StreamPattern
 from ._source import CompiledForm
+from ._streams import stream_words
 from ._validate import as_generator, check_batch, check_int, finish
 
 #: the first 32 components of the embedded lattice sequence's generating vector of
@@ -253,7 +255,36 @@ def _build(table_of):
     return build
 
 
+def _shifted_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's shifted table (``tables[0]``, the sampler's unshifted points as 53-bit
+    integers), built by `shifted_points`: dimension d moves by the 53-bit
+    ``w0 << 21 | w1 >> 11`` of the words of the counter (0, pixel, purpose, d)."""
+    shifts = np.empty((len(pixels), dim), dtype=np.uint64)
+    for d in range(dim):
+        words = stream_words(key, pixels, 1, purpose, d)
+        shifts[:, d] = (words[0, :, 0] << np.uint64(21)) | (words[1, :, 0] >> np.uint64(11))
+    return shifted_points(tables[0].view(np.uint64), shifts)
+
+
+def _tables(table_of, name):
+    def tables(n, dim):
+        """ints (n, dim): the unshifted points (53-bit integers), or None where the
+        sampler refuses (n, dim)."""
+        try:
+            _check(n, dim, None, name, "random", False)
+        except ValueError:
+            return None
+        return table_of(n, dim).astype(np.int64), NO_TABLES[1]
+    return tables
+
+
 LATTICE_FORM = CompiledForm(_draws("lattice"), _build(lattice_table), stream="shifted",
-                            table=lattice_table)
+                            table=lattice_table,
+                            pattern=StreamPattern("samplers.kernels._lattice:shifted_pattern",
+                                                  _shifted_pattern,
+                                                  _tables(lattice_table, "lattice")))
 KRONECKER_FORM = CompiledForm(_draws("kronecker"), _build(kronecker_table), stream="shifted",
-                              table=kronecker_table)
+                              table=kronecker_table,
+                              pattern=StreamPattern("samplers.kernels._lattice:shifted_pattern",
+                                                    _shifted_pattern,
+                                                    _tables(kronecker_table, "kronecker")))
