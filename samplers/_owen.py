@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._pattern import NO_TABLES, StreamPattern
 from ._qmc import _sobol_direction_numbers, scrambled_sobol_u32
 from ._source import CompiledForm
+from ._streams import stream_words
 from ._validate import ONE_MINUS, as_generator, check_batch, check_int, finish
 
 _U32 = np.uint32
@@ -109,7 +111,29 @@ def _owen_build(draws, n, dim):
     return np.minimum(points * (1.0 / 2.0**32), ONE_MINUS)
 
 
-SOBOL_OWEN_FORM = CompiledForm(_owen_draws, _owen_build, layout="digits", uniform_draws=True)
+def _owen_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's Owen-scrambled Sobol points, built by `_owen_build` from the fixed
+    digits ``tables[0]`` (spp, dim): dimension d's scramble seed is word d % 4 of the
+    counter (0, pixel, purpose, d // 4)."""
+    seeds = np.empty((len(pixels), dim), dtype=_U32)
+    for extra in range((dim + 3) // 4):
+        words = stream_words(key, pixels, 1, purpose, extra)
+        for w in range(min(4, dim - 4 * extra)):
+            seeds[:, 4 * extra + w] = words[w, :, 0]
+    return _owen_build((tables[0].astype(_U32), seeds), spp, dim)
+
+
+def _owen_tables(n, dim):
+    """ints (n, dim): the unscrambled Sobol digits every pixel shares (`sobol_base`);
+    None past the 21201 dimensions of `sobol_owen`."""
+    if dim > 21201:
+        return None
+    return sobol_base(n, dim)[0].astype(np.int64), NO_TABLES[1]
+
+
+SOBOL_OWEN_FORM = CompiledForm(_owen_draws, _owen_build, layout="digits", uniform_draws=True,
+                               pattern=StreamPattern("samplers.kernels._owen:owen_pattern",
+                                                     _owen_pattern, _owen_tables))
 
 
 def scramble_seeds(gen, count, dim):
