@@ -5,7 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from ._factor import balanced_factors
+from ._pattern import StreamPattern
 from ._source import CompiledForm
+from ._streams import bounded, stream_words
 from ._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
 
 _U32 = np.uint32
@@ -167,7 +169,7 @@ def _cmj_build(p, n, dim):
 def cmj_patterns(indices, n):
     """`cmj`'s patterns (count, n, 2) for given pattern indices (count,) in [1, 2**32):
     what `cmj` builds from the indices it draws, for renderers that take the indices
-    from their own streams (`raytrace.streams.cmj_stream`).
+    from their own streams (`CMJ_FORM`'s pattern).
 
     Examples
     --------
@@ -181,4 +183,26 @@ def cmj_patterns(indices, n):
     return _cmj_build(indices.astype(_U32)[None, :], check_int(n, "n"), 2)
 
 
-CMJ_FORM = CompiledForm(_cmj_draws, _cmj_build, stream="cmj")
+def _cmj_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's correlated multi-jittered points (`samplers.StreamPattern.numpy`).
+
+    Each pixel's pattern index is ``1 + bounded(w, 2**32 - 1)`` of word 0 ``w`` of the
+    counter (0, pixel, purpose, 0), in [1, 2**32) as `cmj` draws it; every point is
+    then Kensler's construction of its index and the pattern's (`cmj_patterns`). The
+    pattern reads no other word: one Philox call a pixel.
+    """
+    index_words = stream_words(key, pixels, 1, purpose)[0, :, 0]
+    return cmj_patterns(1 + bounded(index_words, 2**32 - 1), spp)
+
+
+def _cmj_tables(n, dim):
+    """ints [[m, q]], the grid the compiled pattern places the points on; None but in 2D
+    (and for the counts `cmj` refuses)."""
+    if dim != 2 or n >= 2**32:
+        return None
+    return np.array([balanced_factors(n, 2)], dtype=np.int64), np.zeros((0, 0))
+
+
+CMJ_FORM = CompiledForm(_cmj_draws, _cmj_build, stream="cmj",
+                        pattern=StreamPattern("samplers.kernels._cmj:cmj_pattern", _cmj_pattern,
+                                              _cmj_tables))

@@ -8,7 +8,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ._pattern import StreamPattern
 from ._source import CompiledForm
+from ._streams import bounded, stream_words, word_uniforms
 from ._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
 
 # Fixed seed of the base search: the base for each n is the same in every process.
@@ -213,7 +215,7 @@ def nqueens_patterns(shifts, flips, jitter):
     toroidal offsets in [0, n), ``flips`` (count, 3) booleans (flip rows, flip columns,
     transpose) and ``jitter`` (count, n, 2) in [0, 1); what `nqueens` builds from the
     numbers it draws, for renderers that take them from their own streams
-    (`raytrace.streams.nqueens_stream`).
+    (`NQUEENS_FORM`'s pattern).
 
     Examples
     --------
@@ -229,4 +231,38 @@ def nqueens_patterns(shifts, flips, jitter):
     return _nqueens_build((shifts, flips, jitter), n, 2)
 
 
-NQUEENS_FORM = CompiledForm(_nqueens_draws, _nqueens_build, stream="nqueens")
+#: the counter's last word of a pattern's transform (its jitter's is 0)
+TRANSFORM_EXTRA = 1
+
+
+def _nqueens_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's N-queens points (`samplers.StreamPattern.numpy`).
+
+    Point j's jitter is words 0 and 1 of the counter (j, pixel, purpose, 0) as
+    uniforms; the pattern's transform comes from the counter (0, pixel, purpose,
+    `TRANSFORM_EXTRA`): the toroidal shift of rows and of columns ``bounded(w0, n)``
+    and ``bounded(w1, n)``, and the flips of rows, of columns and the transposition
+    the top three bits of w2 (bits 29, 30, 31). `nqueens_patterns` then builds the
+    points, as `nqueens` does from its generator's numbers.
+    """
+    words = stream_words(key, pixels, spp, purpose)
+    transform = stream_words(key, pixels, 1, purpose, TRANSFORM_EXTRA)[..., 0]
+    shifts = np.stack([bounded(transform[0], spp), bounded(transform[1], spp)], axis=1)
+    top = transform[2] >> np.uint64(29)
+    flips = np.stack([(top >> np.uint64(b)) & np.uint64(1) for b in range(3)], axis=1).astype(bool)
+    jitter = np.stack([word_uniforms(words[0]), word_uniforms(words[1])], axis=-1)
+    return nqueens_patterns(shifts, flips, jitter)
+
+
+def _nqueens_tables(n, dim):
+    """ints (1, n): the base permutation (`nqueens_base`); None but in 2D and for the
+    counts nqueens refuses (2 and 3: the generator's draw then says why)."""
+    if dim != 2 or n in (2, 3):
+        return None
+    return nqueens_base(n)[0].astype(np.int64)[None, :], np.zeros((0, 0))
+
+
+NQUEENS_FORM = CompiledForm(
+    _nqueens_draws, _nqueens_build, stream="nqueens",
+    pattern=StreamPattern("samplers.kernels._nqueens:nqueens_pattern", _nqueens_pattern,
+                          _nqueens_tables))

@@ -6,7 +6,9 @@ from functools import lru_cache
 
 import numpy as np
 
+from ._pattern import StreamPattern
 from ._source import CompiledForm
+from ._streams import stream_words
 from ._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
 
 # Coordinates are kept as 53-bit fixed-point integers, so every stratum index is
@@ -79,8 +81,31 @@ def _pmj02_build(draws, n, dim):
     return pmj02_points(draws, _sibling_xors())
 
 
+def _pmj02_pattern(key, pixels, spp, dim, purpose, tables):
+    """A render's pmj02 points (`samplers.StreamPattern.numpy`): point j's 53-bit draws
+    are ``w0 << 21 | w1 >> 11`` (dimension 0) and ``w2 << 21 | w3 >> 11`` (dimension 1)
+    of the words of the counter (j, pixel, purpose, 0), and `pmj02_from_draws` builds
+    the points from them as `pmj02` does from its generator's."""
+    words = stream_words(key, pixels, spp, purpose)
+    draws = np.empty((len(pixels), spp, 2), dtype=np.uint64)
+    draws[..., 0] = (words[0] << np.uint64(21)) | (words[1] >> np.uint64(11))
+    draws[..., 1] = (words[2] << np.uint64(21)) | (words[3] >> np.uint64(11))
+    return pmj02_from_draws(draws)
+
+
+def _pmj02_tables(n, dim):
+    """ints (2, 32): the XOR offsets (`sibling_xors`); None but in 2D and for the
+    counts pmj02 refuses (beyond 2**32)."""
+    if dim != 2 or n > 2**_MAX_LEVELS:
+        return None
+    # a writable copy: the compiled pattern's signature takes no read-only tables
+    return sibling_xors().copy(), np.zeros((0, 0))
+
+
 PMJ02_FORM = CompiledForm(lambda gen, count, n, dim: pmj02_draws(gen, count, n), _pmj02_build,
-                          stream="pmj02")
+                          stream="pmj02",
+                          pattern=StreamPattern("samplers.kernels._pmj:pmj02_pattern",
+                                                _pmj02_pattern, _pmj02_tables))
 
 
 def pmj02(n, dim=2, *, rng=None, batch=None):
@@ -146,7 +171,7 @@ def pmj02(n, dim=2, *, rng=None, batch=None):
 def pmj02_from_draws(draws):
     """`pmj02`'s patterns (count, n, 2) from its 53-bit draws (count, n, 2), uint64 (the
     numbers `pmj02` takes from its generator, `pmj02_draws`; a renderer may take them
-    from its own streams, `raytrace.streams.pmj02_stream`).
+    from its own streams, `PMJ02_FORM`'s pattern).
 
     Examples
     --------
