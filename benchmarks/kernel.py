@@ -3,7 +3,7 @@
 - bound: the fastest rate at which numba's code does independent multiplies and adds
   here (a vectorisable loop of 16 multiplies and 17 adds per element on an L1-resident
   block, with samplab's compile options: no fast-math, so no fused multiply-adds);
-- kernel: the camera and checkerboard blocks of `raytrace._kernels` on 1024 lens
+- kernel: the camera and checkerboard blocks of `raytrace.engine.blocks` on 1024 lens
   samples of checker-horizon, then the whole compiled render per ray, and the share
   of the bound each reaches: (mul and add operations a ray needs) x (time per
   operation at the bound) / (measured time per ray);
@@ -22,7 +22,7 @@ import numpy as np  # noqa: E402
 from samplers.kernels import jit, philox4x32_words  # noqa: E402
 
 # Multiplies and adds (subtractions included) per ray, counted in the source of
-# raytrace/_kernels.py for a thin lens with the concentric map and a checkerboard:
+# raytrace/engine/blocks.py for a thin lens with the concentric map and a checkerboard:
 # direction 8, concentric map 42 (of which fdlibm's sin and cos polynomials 33), focus
 # 2; plane hit 11, along and across 13 each, check index 3, parity 3. Not counted: 2
 # divisions, 3 floors, comparisons and selects.
@@ -62,7 +62,9 @@ def op_time():
 
 
 def main():
-    from raytrace import _kernels, render
+    from raytrace import render
+    from raytrace.engine import blocks as _kernels
+    from raytrace.engine.params import camera_parameters, checkerboard_parameters
     from raytrace.camera import ThinLensCamera
     from raytrace.worlds import world_in_camera
 
@@ -73,7 +75,7 @@ def main():
     scene = peers.load_peer_scene("checker-horizon")
     camera = ThinLensCamera(scene.camera)
     world = world_in_camera(scene.world, camera)
-    cam, board = _kernels.camera_parameters(camera), _kernels.checkerboard_parameters(world)
+    cam, board = camera_parameters(camera), checkerboard_parameters(world)
     n = 1024
     rows = np.random.default_rng(1).random((13, n))
     rows[11:] = np.floor(rows[11:] * 256)

@@ -38,7 +38,7 @@ def engine_crossover():
     import subprocess
     import tempfile
 
-    from raytrace._compiled import NUMBA_MIN_RAYS
+    from raytrace.engine.choice import NUMBA_MIN_RAYS
     path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "peer_scenes", "rect-lens.toml")
     print(f"engine start-up (rect-lens, jittered; 'auto' switches at 2^{math.log2(NUMBA_MIN_RAYS):.0f} "
           "rays in a fresh process, at once in a warm one):")

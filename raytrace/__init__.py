@@ -9,7 +9,7 @@ pixel integrals where they exist.
 from ._cancel import Cancelled, cancellable
 from .camera import ThinLensCamera
 from .exact import Reference, reference
-from ._compiled import ENGINES
+from .engine.choice import ENGINES
 from .render import STRATEGIES, prefer_compiled, render, render_memory, render_samples
 from .samples import camera_samples, sample_groups
 from .scene import Scene, builtin_scenes, load_scene, scene_from_dict

@@ -18,15 +18,15 @@ _told = []
 def tell_if_compiling():
     """Log, once a process, that the pixel kernels are about to compile: they are not
     loaded and numba's disk cache holds no index for them. Costs a file check once."""
-    from ._compiled import kernels_loaded
+    from .engine.choice import kernels_loaded
 
     if _told or kernels_loaded():
         return
     _told.append(True)
     try:
-        from . import _kernels
+        from .engine import kernel
 
-        cache = getattr(_kernels._pixel_means, "_cache", None)
+        cache = getattr(kernel._pattern_means, "_cache", None)
         path = getattr(getattr(cache, "_cache_file", None), "_index_path", None)
     except ImportError:                      # no numba: the render says so itself
         return

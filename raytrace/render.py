@@ -12,12 +12,10 @@ from samplers import as_generator, check_int, check_memory, resolve
 
 from ._cancel import stop_check
 from ._compile_note import tell_if_compiling
-from ._compiled import NUMBA_MIN_RAYS, choose_engine, kernel_tracer, kernels_loaded, stream_plan
 from .camera import ThinLensCamera
+from .engine.choice import NUMBA_MIN_RAYS, choose_engine, kernels_loaded
+from .engine.plan import render_key, stream_plan, stream_samples, tile_generator, tile_pixels
 from .samples import camera_samples, check_screen_strategy, sample_groups
-from .streams import render_key, stream_samples, tile_generator, tile_pixels
-from .engine.kernel import kernel_tracer as pattern_tracer
-from .engine.plan import Plan, stream_plan as pattern_plan, stream_samples as pattern_samples
 from .worlds import shade, world_in_camera
 
 STRATEGIES = ("shuffled", "joint", "identity")
@@ -98,7 +96,7 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         which correlates pixel and lens (the lecture's artefact).
     rng : {None, int, SeedSequence, Generator}, optional
         Source of randomness, normalised with `numpy.random.default_rng`; the render
-        draws its one 64-bit key from it (`raytrace.streams`).
+        draws its one 64-bit key from it (`raytrace.engine.plan`).
     world : object, optional
         A world replacing the scene's (for example a `MeshWorld`).
     chunk_rays : int, optional
@@ -113,12 +111,11 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
         2-5x the rays per second, `benchmarks/render.py`); 'auto' picks numba for
         analytic worlds once this process has loaded the kernels, or once its renders
         add up to 2**21 rays (where their ~0.6 s load pays for itself). Both see the
-        same camera samples: uniform, jittered, nrooks, multijitter, cmj, nqueens, pmj02
-        and sobol-owen are drawn from the render's Philox streams inside the kernel as
-        in numpy; the
-        kernels rebuild the samples of every other sampler registered with a
-        `samplers.CompiledForm` from its own draws, and trace any other sampler's
-        numpy samples.
+        same camera samples: a sampler whose `samplers.CompiledForm` has a
+        `samplers.StreamPattern` is drawn from the render's Philox streams by its
+        pattern (compiled in the kernel, in numpy on the numpy engine); the kernels
+        build the samples of any other form from its own draws, and trace any other
+        sampler's numpy samples.
     region : (x0, y0, x1, y1), optional
         Render only the window of columns x0 .. x1 - 1 and rows y0 .. y1 - 1; its
         pixels are those of the whole render, bit for bit.
@@ -134,7 +131,7 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     Only the dimensions the scene uses are drawn (`sample_groups`): a pinhole scene
     draws 2D pixel samples, a lens adds 2, a moving world with an open shutter adds
     time. Every random number is a function of the render's key and the pixel (or the
-    pixel's tile, for samplers drawn by numpy; `raytrace.streams`), so the same seed
+    pixel's tile, for samplers drawn by numpy; `raytrace.engine.plan`), so the same seed
     gives the same image for any chunk size, number of workers, engine and window.
     """
     from .scene import load_scene
@@ -149,50 +146,20 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
     check_memory(render_memory(scene, spp, workers, chunk_rays),
                  f"a render at spp = {spp} ({workers} chunks of at least {spp} rays in flight)")
     draws = _render_draws(scene, sampler, spp, strategy, rng)
-    screen_seed, key, plan = draws.screen_seed, draws.key, draws.plan
     world = world_in_camera(scene.world if world is None else world, camera)
-    total = columns * rows
     x0, y0, x1, y1 = window
     wanted = (np.arange(y0, y1)[:, None] * columns + np.arange(x0, x1)[None, :]).ravel()
     kernel = None
     if choose_engine(engine, world, len(wanted) * spp) == "numba":
         tell_if_compiling()                   # a cold cache: tens of seconds, once
-        tracer = kernel_tracer if plan is not None and not isinstance(plan, Plan) else pattern_tracer
-        kernel = tracer(scene, camera, world, sampler, spp, strategy, screen_seed, plan, key)
-    image = np.empty(total)
-    if plan is not None:
-        # per-pixel streams: any pixels in any chunks
-        per_chunk = max(1, chunk_rays // spp)
-        jobs = [wanted[i:i + per_chunk] for i in range(0, len(wanted), per_chunk)]
-    else:
-        # numpy-drawn samplers: whole tiles (each its own Generator), chunks of tiles
-        tile = tile_pixels(spp)
-        tiles = np.unique(wanted // tile)
-        per_chunk = max(1, chunk_rays // (spp * tile))
-        jobs = [tiles[i:i + per_chunk] for i in range(0, len(tiles), per_chunk)]
-    stop = stop_check() or (lambda: None)          # a `cancellable` block, asked every chunk
+        from .engine.kernel import kernel_tracer
 
-    def render_chunk(job):
-        stop()
-        if plan is not None:
-            pixels = job
-            if kernel is not None:
-                image[pixels] = kernel(pixels)
-                return
-            values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, None,
-                                  samples=_streamed_samples(draws, pixels, spp))
-            image[pixels] = values.mean(axis=1)
-            return
-        for t in job:
-            if kernel is not None:
-                pixels = np.arange(t * tile, min((t + 1) * tile, total))
-                image[pixels] = kernel(pixels, tile_generator(key, t))
-                continue
-            pixels, samples = _tile_samples(scene, sampler, spp, strategy, draws, t, total)
-            values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, None,
-                                  samples=samples)
-            image[pixels] = values.mean(axis=1)
-
+        kernel = kernel_tracer(scene, camera, world, sampler, spp, strategy, draws.screen_seed,
+                               draws.plan, draws.key)
+    image = np.empty(columns * rows)
+    render_chunk = _chunk_renderer(image, kernel, (scene, camera, world), sampler, spp, strategy,
+                                   draws)
+    jobs = _jobs(draws.plan, wanted, spp, chunk_rays)
     if workers == 1 or len(jobs) == 1:
         for job in jobs:
             render_chunk(job)
@@ -202,6 +169,50 @@ def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, 
             list(pool.map(render_chunk, jobs))
     # a window is returned as its own array, not a view into the whole image's buffer
     return np.ascontiguousarray(image.reshape(rows, columns)[y0:y1, x0:x1])
+
+
+def _jobs(plan, wanted, spp, chunk_rays):
+    """The chunks of a render of the flat pixel indices ``wanted``: pixels, any of them
+    in any chunk, for a streamed sampler; whole tiles (each its own Generator) for a
+    numpy-drawn one."""
+    if plan is not None:
+        per_chunk = max(1, chunk_rays // spp)
+        return [wanted[i:i + per_chunk] for i in range(0, len(wanted), per_chunk)]
+    tile = tile_pixels(spp)
+    tiles = np.unique(wanted // tile)
+    per_chunk = max(1, chunk_rays // (spp * tile))
+    return [tiles[i:i + per_chunk] for i in range(0, len(tiles), per_chunk)]
+
+
+def _chunk_renderer(image, kernel, view, sampler, spp, strategy, draws):
+    """The function that renders one job of `_jobs` into ``image``: through the compiled
+    ``kernel`` or, without one, the numpy engine; ``view`` is (scene, camera, world in
+    camera space). It asks a `cancellable` block before each chunk whether to stop."""
+    scene, camera, world = view
+    total = len(image)
+    stop = stop_check() or (lambda: None)
+
+    def render_chunk(job):
+        stop()
+        if draws.plan is not None:
+            if kernel is not None:
+                image[job] = kernel(job)
+                return
+            values = trace_pixels(scene, camera, world, job, sampler, spp, strategy, None,
+                                  samples=_streamed_samples(draws, job, spp))
+            image[job] = values.mean(axis=1)
+            return
+        for t in job:
+            if kernel is not None:
+                tile = tile_pixels(spp)
+                pixels = np.arange(t * tile, min((t + 1) * tile, total))
+                image[pixels] = kernel(pixels, tile_generator(draws.key, t))
+                continue
+            pixels, samples = _tile_samples(scene, sampler, spp, strategy, draws, t, total)
+            values = trace_pixels(scene, camera, world, pixels, sampler, spp, strategy, None,
+                                  samples=samples)
+            image[pixels] = values.mean(axis=1)
+    return render_chunk
 
 
 def render_samples(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None,
@@ -240,7 +251,7 @@ def render_samples(scene, sampler="jittered", spp=16, *, strategy="shuffled", rn
     -----
     A render's samples are a function of its key and the pixel (samplers drawn from the
     Philox streams) or the pixel's tile (samplers drawn by numpy; the whole tile is drawn
-    and the pixel's rows taken), `raytrace.streams`; the key and a screen sampler's seed
+    and the pixel's rows taken), `raytrace.engine.plan`; the key and a screen sampler's seed
     are drawn from ``rng`` as `render` draws them. So the samples do not depend on the
     render's ``world``, ``chunk_rays``, ``workers``, ``engine`` or ``region``: both
     engines trace these (the numba kernels draw the same streams, tested to 1e-12), and
@@ -316,8 +327,8 @@ def _check_pixels(pixels, columns, rows):
 class _Draws(NamedTuple):
     """What a render draws from its ``rng`` before any pixel, and the plan of its streams."""
     screen_seed: int | None   # a screen sampler's one seed of the image, else None
-    key: int                  # the render's Philox key (`raytrace.streams`)
-    plan: object              # the `StreamPlan` of the streams, or None: tile generators
+    key: int                  # the render's Philox key (`raytrace.engine.plan`)
+    plan: object              # the `raytrace.engine.plan.Plan` of its streams, or None: tiles
     where: str = "a sampler"  # the sampler, as errors name it
 
 
@@ -329,19 +340,13 @@ def _render_draws(scene, sampler, spp, strategy, rng):
     # draws (seed, then key) is part of what a seed's image is: changing it changes them all
     screen_seed = int(gen.integers(0, 2**63)) if sampler.screen else None
     key = render_key(gen)
-    groups = sample_groups(scene)
-    plan = pattern_plan(sampler, strategy, groups, spp) or stream_plan(sampler, strategy, groups, spp)
+    plan = stream_plan(sampler, strategy, sample_groups(scene), spp)
     return _Draws(screen_seed, key, plan, f"sampler {sampler.where}")
 
 
 def _streamed_samples(draws, pixels, spp):
     """(P, spp, d) samples of ``pixels`` (flat indices) from the streams of ``draws.plan``."""
-    plan = draws.plan
-    if isinstance(plan, Plan):
-        return pattern_samples(draws.key, pixels, spp, plan, draws.where)
-    return stream_samples(draws.key, pixels, spp, plan.tables, plan.columns, plan.permute,
-                          plan.patterns, plan.factors, plan.digits, plan.kind, plan.groups,
-                          plan.base)
+    return stream_samples(draws.key, pixels, spp, draws.plan, draws.where)
 
 
 def _tile_samples(scene, sampler, spp, strategy, draws, t, total):
@@ -374,9 +379,9 @@ def prefer_compiled(rays):
     the processes forked from it; returns the engine 'auto' will now choose."""
     if rays < NUMBA_MIN_RAYS and not kernels_loaded():
         return "numpy"
-    from . import _kernels
+    from samplers.kernels import available
 
-    if not _kernels.available():
+    if not available():
         return "numpy"
     if not kernels_loaded():
         import dataclasses

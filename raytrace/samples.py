@@ -1,7 +1,7 @@
 """Camera samples: which dimensions a scene uses, and the numpy samples for them.
 
 Shared by the numpy path (`render.trace_pixels`) and the compiled path
-(`raytrace._compiled`), so that both lay the samples out the same way: pixel (2),
+(`raytrace.engine`), so that both lay the samples out the same way: pixel (2),
 then lens (2) when the aperture is open, then time (1) when something moves while the
 shutter is open.
 """
@@ -42,7 +42,7 @@ def camera_samples(scene, sampler, spp, strategy, gen, pixels, where=None, scree
 
     This is the low-level draw from ``gen``, the distribution a render's samples have,
     not the samples a render traces: `render` draws most samplers from Philox streams
-    of its key and the others from a generator per tile (`raytrace.streams`). For
+    of its key and the others from a generator per tile (`raytrace.engine.plan`). For
     exactly a render's samples use `raytrace.render_samples`."""
     sampler = resolve(sampler)
     groups = sample_groups(scene)

@@ -4,10 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._owen import nested_uniform_scramble
 from ._registry import info
 from ._source import check_points
-from ._validate import ONE_MINUS
 
 
 def check_form(name, *, counts=(1, 2, 7, 16, 64), dims=None, batches=(1, 3), seeds=(0, 1)):
@@ -21,13 +19,7 @@ def check_form(name, *, counts=(1, 2, 7, 16, 64), dims=None, batches=(1, 3), see
     must equal ``function(n, dim, rng=seed, batch=batch)`` (shape, dtype float64 and
     every value; a 'screen' form's pixels and resolution are passed to both), and the
     generator must be left where the function leaves it (a form
-    that draws one number more or less changes every later sample of a render). The
-    layout's claim must hold of ``build``: for 'strata', ``draws`` are uniforms (count,
-    n, dim) in [0, 1) and the points ``(u + cell) / grid`` with the cells in C order of
-    ``grid(n, dim)`` (the uniform itself without a grid), clipped below 1 by
-    `ONE_MINUS`, as `samplers.kernels.stratum_coordinate` rebuilds them; for
-    'digits', ``draws`` are 32-bit digits (n, dim) and seeds (count, dim) and the
-    points their Owen scramble (`samplers.kernels.owen_coordinate`). Plugin authors
+    that draws one number more or less changes every later sample of a render). Plugin authors
     call it in their tests; `samplers.register` does not, as it costs a few renders'
     time.
 
@@ -70,8 +62,6 @@ def check_form(name, *, counts=(1, 2, 7, 16, 64), dims=None, batches=(1, 3), see
                         raise ValueError(f"the form of {name!r} takes other numbers from the generator "
                                          f"than the sampler does ({where}): its draw must take "
                                          "exactly what the sampler takes, in the same order")
-                    _check_layout(name, form, form.draw(np.random.default_rng(seed), batch, n, dim),
-                                  got, n, dim, batch, where)
             if form.pattern is not None:
                 check_pattern(name, n, dim, seeds=seeds)
 
@@ -117,44 +107,6 @@ def check_pattern(name, n, dim, *, seeds=(0, 1), pixels=(0, 1, 2, 1000003)):
             if n * dim > 1 and np.array_equal(points[0], points[-1]):
                 raise ValueError(f"the pattern of {name!r} gives pixels 0 and {pixels[-1]} the same "
                                  f"points ({case}): a pattern must draw from its pixel's words")
-
-
-def _check_layout(name, form, draws, built, n, dim, count, where):
-    """ValueError unless ``built`` (the form's build of ``draws``) is what its layout's
-    per-sample rule makes of them: a renderer may use the rule in place of ``build``."""
-    if form.layout == "strata":
-        rule = "(u + cell) / grid of its uniforms"
-        uniforms = check_points(draws, (count, n, dim), f"the form of {name!r} (layout 'strata') drew")
-        grid = None if form.grid is None else tuple(int(g) for g in form.grid(n, dim))
-        if grid is None:
-            expected = np.minimum(uniforms, ONE_MINUS)
-        elif len(grid) != dim or int(np.prod(grid)) != n:
-            raise ValueError(f"the form of {name!r} has grid(n, dim) = {grid}, which is not {dim} "
-                             f"cell counts whose product is n = {n} ({where})")
-        else:
-            cells = np.stack(np.unravel_index(np.arange(n), grid), axis=1).astype(np.float64)
-            expected = np.minimum((uniforms + cells) / np.asarray(grid, dtype=np.float64), ONE_MINUS)
-    elif form.layout == "digits":
-        rule = "the Owen scramble of its digits by its seeds"
-        try:
-            digits, seeds = (np.asarray(part) for part in draws)
-        except (TypeError, ValueError):
-            raise ValueError(f"the form of {name!r} (layout 'digits') draws {type(draws).__name__}, "
-                             f"not (digits (n, dim), seeds (count, dim)) ({where})") from None
-        if (digits.shape != (n, dim) or seeds.shape != (count, dim) or digits.dtype.kind != "u"
-                or seeds.dtype.kind != "u"):
-            raise ValueError(f"the form of {name!r} (layout 'digits') draws digits {digits.dtype} "
-                             f"{digits.shape} and seeds {seeds.dtype} {seeds.shape} where unsigned "
-                             f"({n}, {dim}) and ({count}, {dim}) are due ({where})")
-        points = nested_uniform_scramble(digits.astype(np.uint32)[None], seeds.astype(np.uint32)[:, None, :])
-        expected = np.minimum(points * (1.0 / 2.0**32), ONE_MINUS)
-    else:
-        return
-    if not np.array_equal(built, expected):
-        wrong = int(np.count_nonzero(built != expected))
-        raise ValueError(f"the form of {name!r} says layout {form.layout!r}, but its build is not "
-                         f"{rule}: {wrong} of {built.size} values differ ({where}); build by the "
-                         "rule or declare layout 'points'")
 
 
 def _screen_case(form, batch, seed):

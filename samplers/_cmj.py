@@ -203,6 +203,6 @@ def _cmj_tables(n, dim):
     return np.array([balanced_factors(n, 2)], dtype=np.int64), np.zeros((0, 0))
 
 
-CMJ_FORM = CompiledForm(_cmj_draws, _cmj_build, stream="cmj",
+CMJ_FORM = CompiledForm(_cmj_draws, _cmj_build,
                         pattern=StreamPattern("samplers.kernels._cmj:cmj_pattern", _cmj_pattern,
                                               _cmj_tables))

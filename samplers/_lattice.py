@@ -278,13 +278,11 @@ def _tables(table_of, name):
     return tables
 
 
-LATTICE_FORM = CompiledForm(_draws("lattice"), _build(lattice_table), stream="shifted",
-                            table=lattice_table,
-                            pattern=StreamPattern("samplers.kernels._lattice:shifted_pattern",
-                                                  _shifted_pattern,
-                                                  _tables(lattice_table, "lattice")))
-KRONECKER_FORM = CompiledForm(_draws("kronecker"), _build(kronecker_table), stream="shifted",
-                              table=kronecker_table,
-                              pattern=StreamPattern("samplers.kernels._lattice:shifted_pattern",
-                                                    _shifted_pattern,
-                                                    _tables(kronecker_table, "kronecker")))
+LATTICE_FORM = CompiledForm(
+    _draws("lattice"), _build(lattice_table),
+    pattern=StreamPattern("samplers.kernels._lattice:shifted_pattern", _shifted_pattern,
+                          _tables(lattice_table, "lattice")))
+KRONECKER_FORM = CompiledForm(
+    _draws("kronecker"), _build(kronecker_table),
+    pattern=StreamPattern("samplers.kernels._lattice:shifted_pattern", _shifted_pattern,
+                          _tables(kronecker_table, "kronecker")))

@@ -263,6 +263,6 @@ def _nqueens_tables(n, dim):
 
 
 NQUEENS_FORM = CompiledForm(
-    _nqueens_draws, _nqueens_build, stream="nqueens",
+    _nqueens_draws, _nqueens_build,
     pattern=StreamPattern("samplers.kernels._nqueens:nqueens_pattern", _nqueens_pattern,
                           _nqueens_tables))

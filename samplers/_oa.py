@@ -256,10 +256,10 @@ def _oa_tables(n, dim):
     return np.concatenate([array, rank], axis=1).astype(np.int64), NO_TABLES[1]
 
 
-OA_FORM = CompiledForm(_checked_draws("multi-jittered"), _compiled_build, stream="oa",
+OA_FORM = CompiledForm(_checked_draws("multi-jittered"), _compiled_build,
                        pattern=StreamPattern("samplers.kernels._oa:oa_pattern", _oa_pattern,
                                              _oa_tables))
 OA_JITTERED_FORM = CompiledForm(
-    _checked_draws("jittered"), _compiled_build, stream="oa-jittered",
+    _checked_draws("jittered"), _compiled_build,
     pattern=StreamPattern("samplers.kernels._oa:oa_jittered_pattern", _oa_jittered_pattern,
                           _oa_tables))

@@ -131,7 +131,7 @@ def _owen_tables(n, dim):
     return sobol_base(n, dim)[0].astype(np.int64), NO_TABLES[1]
 
 
-SOBOL_OWEN_FORM = CompiledForm(_owen_draws, _owen_build, layout="digits", uniform_draws=True,
+SOBOL_OWEN_FORM = CompiledForm(_owen_draws, _owen_build,
                                pattern=StreamPattern("samplers.kernels._owen:owen_pattern",
                                                      _owen_pattern, _owen_tables))
 

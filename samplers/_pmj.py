@@ -103,7 +103,6 @@ def _pmj02_tables(n, dim):
 
 
 PMJ02_FORM = CompiledForm(lambda gen, count, n, dim: pmj02_draws(gen, count, n), _pmj02_build,
-                          stream="pmj02",
                           pattern=StreamPattern("samplers.kernels._pmj:pmj02_pattern",
                                                 _pmj02_pattern, _pmj02_tables))
 

@@ -385,9 +385,9 @@ def _halton_tables(n, dim):
     return rows, weights
 
 
-SOBOL_FORM = CompiledForm(_sobol_draws, _sobol_build, stream="sobol",
+SOBOL_FORM = CompiledForm(_sobol_draws, _sobol_build,
                           pattern=StreamPattern("samplers.kernels._qmc:sobol_pattern",
                                                 _sobol_pattern, _sobol_tables))
-HALTON_FORM = CompiledForm(_halton_draws, _halton_build, stream="halton",
+HALTON_FORM = CompiledForm(_halton_draws, _halton_build,
                            pattern=StreamPattern("samplers.kernels._qmc:halton_pattern",
                                                  _halton_pattern, _halton_tables))

@@ -1,29 +1,24 @@
 """The sample-source protocol: a sampler's compiled form, owned by the registry.
 
 A registered sampler may carry a `CompiledForm`: the numbers it draws from the
-generator (``draw``) and the routine that builds its points from them (``build``).
-A renderer's compiled path asks the registry for the form (`samplers.info(name).compiled`)
-and never a sampler's name, so a new sampler with a form takes that path unchanged.
-A form must draw exactly what the numpy sampler draws, in the same order, and build
-exactly the points it returns: then both paths see the same samples from one seed.
+generator (``draw``), the routine that builds its points from them (``build``), and,
+for the renderer's counter-based streams, its per-pixel pattern (``pattern``, a
+`samplers.StreamPattern`). A renderer asks the registry for the form
+(`samplers.info(name).compiled`) and never a sampler's name, so a new sampler with a
+form takes the same paths as a built-in. A form must draw exactly what the numpy
+sampler draws, in the same order, and build exactly the points it returns: then both
+engines see the same samples from one seed.
 
 The contract, and who holds it to it:
 
 - every sampler returns finite floats in [0, 1) of shape ``(n, dim)`` (``(batch, n,
   dim)`` with ``batch``): `SamplerInfo` checks what the function returns on every call
   (`check_points`, one reduction over the array), and the renderer checks what a form
-  builds, tile by tile, so a sampler with NaN or points past 1 is refused in one line
-  instead of giving plausible errors;
-- a plugin's form is drawn from its own draws: the renderer calls ``draw`` with each
-  tile's generator and traces what ``build`` makes of them. Only a form that says its
-  draws are nothing but independent uniform numbers (``uniform_draws``, the built-in
-  uniform, jittered, grid4d and sobol-owen) may be made from the renderer's
-  counter-based streams instead, and only such a form is rebuilt per sample by its
-  layout's rule; a form with a ``stream`` names the built-in stream it is drawn as;
-- ``layout`` is a claim about ``build``: 'strata', that it is ``(u + cell) / grid``
-  clipped below 1; 'digits', that it is `samplers.kernels.owen_coordinate` of
-  (digit, seed). `samplers.check_form` checks it beside the bit-for-bit equality of
-  form and function, and names what differs.
+  builds, tile by tile, and what a plugin's pattern writes, so a sampler with NaN or
+  points past 1 is refused in one line instead of giving plausible errors;
+- a form with a pattern is drawn from the render's streams, the same points on both
+  engines and in every window; a form without is drawn from its own draws, a
+  generator per tile; `samplers.check_form` checks form, pattern and function agree.
 """
 
 from __future__ import annotations
@@ -35,9 +30,7 @@ import numpy as np
 
 from ._pattern import StreamPattern
 
-LAYOUTS = ("points", "strata", "digits", "screen")
-STREAMS = (None, "multijitter", "nrooks", "cmj", "nqueens", "pmj02", "oa", "oa-jittered", "sobol",
-           "halton", "shifted")
+LAYOUTS = ("points", "screen")
 
 
 @dataclass(frozen=True)
@@ -52,56 +45,17 @@ class CompiledForm:
     build : callable
         ``build(draws, n, dim) -> ndarray (count, n, dim)``: the points the sampler
         returns for those draws, bit for bit (it may be compiled code).
-    layout : {'points', 'strata', 'digits'}
-        What a consumer may do besides calling ``build``: 'points', nothing (trace the
-        built points); 'strata', ``draws`` are uniforms (count, n, dim) and a point's
-        coordinate k is ``(u + cell_k) / grid_k`` with its cell in C order of
-        ``grid(n, dim)`` (``grid`` None: the uniform itself), computable per sample
-        by `samplers.kernels.stratum_coordinate`; 'digits', ``draws`` are
-        ``(digits (n, dim), seeds (count, dim))`` 32-bit Sobol digits and Owen scramble
-        seeds, a coordinate being `samplers.kernels.owen_coordinate` (digit, seed);
-        'screen', a screen sampler's: ``draw(gen, count, n, dim)`` takes the image's
-        numbers (once an image, from its one seed), and ``build(draws, n, dim, count,
-        pixels, resolution)`` makes the patterns of ``count`` pixels at (column, row)
-        ``pixels`` of an image of ``resolution``, those the sampler returns when called
-        with ``pixels=`` and ``resolution=``.
-    grid : callable, optional
-        For 'strata': ``grid(n, dim) -> tuple`` of cells per dimension.
+    layout : {'points', 'screen'}
+        'points': ``build`` as above; 'screen', a screen sampler's: ``draw(gen, count,
+        n, dim)`` takes the image's numbers (once an image, from its one seed), and
+        ``build(draws, n, dim, count, pixels, resolution)`` makes the patterns of
+        ``count`` pixels at (column, row) ``pixels`` of an image of ``resolution``, those
+        the sampler returns when called with ``pixels=`` and ``resolution=``.
     permuted : bool
         Whether padding (`stratified_groups`) reorders this sampler's group by a random
         permutation; False where a permutation changes nothing in distribution
-        (independent uniform points), which skips its draws.
-    stream : {None, 'multijitter', 'nrooks', 'cmj', 'nqueens', 'pmj02', 'oa', 'oa-jittered', \
-              'sobol', 'halton', 'shifted'}, optional
-        How a renderer draws this sampler's groups from counter-based streams instead
-        of a generator (`raytrace.streams`): 'multijitter', Chiu et al.'s column and row
-        permutations and jitter from Philox words on the sampler's m x q grid; 'nrooks',
-        the same on the n x 1 grid (x in stratum k, y in stratum sigma(k)), its 1D
-        groups one point per 1/n; 'cmj', Kensler's construction of each point from its
-        index and the pattern's index (one Philox word a pattern); 'nqueens', the
-        base permutation shifted, flipped and jittered by Philox words; 'pmj02', its
-        53-bit draws from two Philox words each; 'oa' and 'oa-jittered', Bose's orthogonal
-        array with its level and offset permutations and jitter from Philox words, in any
-        number of dimensions it takes (`raytrace.streams.oa_stream`); 'sobol', the scramble
-        matrices' bits and digital shifts from Philox words (`raytrace.streams.sobol_stream`);
-        'halton', the digit permutations and random digits (`halton_stream`); 'shifted',
-        the fixed points ``table(n, dim)`` moved by one uniform shift a pattern mod 1
-        (lattice, kronecker; `raytrace.streams.shifted_stream`). 'strata' layouts are
-        drawn from streams without it;
-        None otherwise: the renderer draws from a generator.
-    table : callable, optional
-        For stream 'shifted': ``table(n, dim) -> ndarray (n, dim) uint64``, the
-        unshifted points as 53-bit fixed-point integers (point = X * 2^-53); the renderer
-        asks for each group's own table.
-    uniform_draws : bool
-        For 'strata' and 'digits': whether the draws are nothing but independent
-        uniform numbers (the uniforms; the Owen seeds beside digits no generator
-        changes), so that a renderer may make them from its own counter-based streams
-        (`raytrace.streams`) instead of calling ``draw``, and rebuild each sample by the
-        layout's rule: the image then has other numbers than the generator's, the same
-        distribution. False (the default, a plugin's): the renderer calls ``draw`` and
-        traces what ``build`` makes, so the samples are the sampler's own. The built-in
-        uniform, jittered, grid4d and sobol-owen set it.
+        (independent uniform points), which skips its draws, and lets a renderer draw
+        consecutive groups of such points as one.
     pattern : StreamPattern, optional
         The sampler's per-pixel pattern from a render's counter-based streams
         (`samplers.StreamPattern`): with one, a renderer draws each pixel's points
@@ -112,31 +66,16 @@ class CompiledForm:
     draw: Callable
     build: Callable
     layout: str = "points"
-    grid: Callable | None = None
     permuted: bool = True
-    stream: str | None = None
-    table: Callable | None = None
-    uniform_draws: bool = False
     pattern: StreamPattern | None = None
 
     def __post_init__(self):
-        if self.pattern is not None and not isinstance(self.pattern, StreamPattern):
-            raise TypeError(f"pattern must be a samplers.StreamPattern or None, got {self.pattern!r}")
         if self.layout not in LAYOUTS:
             raise ValueError(f"layout must be one of {LAYOUTS}, got {self.layout!r}")
         if not callable(self.draw) or not callable(self.build):
             raise TypeError(f"draw and build must be callable, got {self.draw!r}, {self.build!r}")
-        if self.stream not in STREAMS:
-            raise ValueError(f"stream must be one of {STREAMS}, got {self.stream!r}")
-        if self.stream == "shifted" and not callable(self.table):
-            raise TypeError(f"stream 'shifted' needs table(n, dim), got {self.table!r}")
-        if self.layout == "strata" and self.grid is not None and not callable(self.grid):
-            raise TypeError(f"grid must be callable or None, got {self.grid!r}")
-        if not isinstance(self.uniform_draws, bool):
-            raise TypeError(f"uniform_draws must be True or False, got {self.uniform_draws!r}")
-        if self.uniform_draws and self.layout not in ("strata", "digits"):
-            raise ValueError(f"uniform_draws is for the 'strata' and 'digits' layouts, whose "
-                             f"draws a renderer can make; got layout {self.layout!r}")
+        if self.pattern is not None and not isinstance(self.pattern, StreamPattern):
+            raise TypeError(f"pattern must be a samplers.StreamPattern or None, got {self.pattern!r}")
 
     def points(self, gen, count, n, dim, *, pixels=None, resolution=None) -> np.ndarray:
         """``build(draw(gen, count, n, dim), n, dim)``: (count, n, dim) float64 (a
@@ -145,7 +84,6 @@ class CompiledForm:
         if self.layout == "screen":
             return self.build(draws, n, dim, count, pixels, resolution)
         return self.build(draws, n, dim)
-
 
 
 # float64 in [0, 1) is exactly the bit patterns below 1.0's (NaN, infinities, negatives

@@ -146,13 +146,11 @@ def _jittered_tables(n, dim):
 
 
 UNIFORM_FORM = CompiledForm(
-    _uniform_draws, lambda draws, n, dim: np.minimum(draws, ONE_MINUS), layout="strata", grid=None,
-    permuted=False, uniform_draws=True,
+    _uniform_draws, lambda draws, n, dim: np.minimum(draws, ONE_MINUS), permuted=False,
     pattern=StreamPattern("samplers.kernels._stratified:uniform_pattern", _uniform_pattern))
 JITTERED_FORM = CompiledForm(
     _uniform_draws,
     lambda draws, n, dim: np.minimum(_product_grid(draws.copy(), balanced_factors(n, dim)), ONE_MINUS),
-    layout="strata", grid=balanced_factors, uniform_draws=True,
     pattern=StreamPattern("samplers.kernels._stratified:jittered_pattern", _jittered_pattern,
                           _jittered_tables))
 
@@ -343,7 +341,7 @@ def _multijitter_tables(n, dim):
     return (np.array([balanced_factors(n, 2)]), np.zeros((0, 0))) if dim == 2 else None
 
 
-NROOKS_FORM = CompiledForm(_nrooks_draws, _nrooks_build, stream="nrooks",
+NROOKS_FORM = CompiledForm(_nrooks_draws, _nrooks_build,
                            pattern=StreamPattern("samplers.kernels._stratified:nrooks_pattern",
                                                  _nrooks_pattern))
 
@@ -357,6 +355,6 @@ def _multijitter_compiled(draws, n, dim):
 
 
 MULTIJITTER_FORM = CompiledForm(
-    _multijitter_draws, _multijitter_compiled, stream="multijitter",
+    _multijitter_draws, _multijitter_compiled,
     pattern=StreamPattern("samplers.kernels._stratified:multijitter_pattern", _multijitter_pattern,
                           _multijitter_tables))

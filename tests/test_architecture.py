@@ -66,7 +66,7 @@ def test_the_walk_sees_the_imports_it_must():
     assert "raytrace.samples" in edges["raytrace.render"]
     assert "samplers._validate" in edges["samplers._stratified"]
     assert "raytrace.render" in edges["raytrace.exact._estimate"]       # inside a function
-    assert "samplers.kernels" in edges["raytrace._kernels"]                 # from x import y
+    assert "samplers.kernels" in edges["raytrace.engine.kernel"]                 # from x import y
 
 
 def find_cycles(edges):

@@ -235,7 +235,7 @@ def test_help_says_the_defaults_the_docs_say():
     """Issue 36: a required -n showed "default: auto", explore's --width no default, and
     render's auto engine a threshold (2**20) the engine no longer used."""
     from analysis.explore import DEFAULTS
-    from raytrace._compiled import NUMBA_MIN_RAYS
+    from raytrace.engine.choice import NUMBA_MIN_RAYS
 
     for command in ("samples", "periodogram", "discrepancy"):
         text = " ".join(run(command, "--help").stdout.split())
@@ -292,7 +292,7 @@ def test_a_cold_kernel_cache_is_named_before_the_compile(monkeypatch, capsys):
     import sys
 
     import raytrace._compile_note as note
-    import raytrace._compiled
+    import raytrace.engine.choice
     from analysis.cli import _tell_library_notes
     from raytrace import load_scene, render
 
@@ -304,7 +304,7 @@ def test_a_cold_kernel_cache_is_named_before_the_compile(monkeypatch, capsys):
     render(one, "uniform", 1, engine="numba")
     assert calls == [1]                       # asked on the compiled path only
 
-    monkeypatch.setattr(raytrace._compiled, "kernels_loaded", lambda: False)
+    monkeypatch.setattr(raytrace.engine.choice, "kernels_loaded", lambda: False)
     logger = logging.getLogger("raytrace")
     real = os.path.exists
     ours = [h for h in logger.handlers if getattr(h, "samplab", False)]

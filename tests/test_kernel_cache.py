@@ -79,12 +79,12 @@ def test_an_unwritable_folder_does_not_stop_the_import(tmp_path):
 
 def test_the_cache_folder_is_the_users_and_the_user_can_move_it(tmp_path, cache_dir, monkeypatch):
     assert cache_root() == str(cache_dir)
-    folder = pathlib.Path(cache_folder(ROOT / "raytrace" / "_kernels.py"))
+    folder = pathlib.Path(cache_folder(ROOT / "raytrace" / "render.py"))
     assert folder.is_relative_to(cache_dir) and folder.name.startswith("raytrace_")
     # one folder per source folder: another checkout's raytrace/ has its own
     other = tmp_path / "other" / "raytrace"
     other.mkdir(parents=True)
-    assert cache_folder(other / "_kernels.py") != str(folder)
+    assert cache_folder(other / "render.py") != str(folder)
     monkeypatch.delenv("SAMPLAB_CACHE_DIR")
     default = pathlib.Path(cache_root())
     assert default.name == "samplab" and not default.is_relative_to(ROOT)
@@ -94,7 +94,7 @@ def test_a_cache_folder_that_cannot_be_written_falls_back_to_the_temporary_one(t
     blocked = tmp_path / "blocked"
     blocked.write_text("a file where the cache folder would be")
     monkeypatch.setenv("SAMPLAB_CACHE_DIR", str(blocked))
-    path = pathlib.Path(kernel_cache_path(ROOT / "raytrace" / "_kernels.py"))
+    path = pathlib.Path(kernel_cache_path(ROOT / "raytrace" / "render.py"))
     assert not path.is_relative_to(blocked) and not path.is_relative_to(ROOT)
     assert path.name.startswith("raytrace_")
 
@@ -102,24 +102,26 @@ def test_a_cache_folder_that_cannot_be_written_falls_back_to_the_temporary_one(t
 def test_the_kernels_cache_outside_the_package():
     """numba's default caches a kernel in its package's __pycache__: inside site-packages
     for an installed samplab, where pip's uninstall leaves it behind (issue 36)."""
-    import raytrace._kernels as kernels
+    import raytrace.engine.kernel as kernels
 
     if not samplers.kernels.available():
         pytest.skip("numba is not installed")
-    for dispatcher in (kernels._pixel_means, samplers.kernels.pmj02_points):
+    for dispatcher in (kernels._sample_means, samplers.kernels.pmj02_points):
         path = pathlib.Path(dispatcher._cache._cache_path)
         assert not path.is_relative_to(ROOT), path
-        assert path.name.split("_")[0] in ("raytrace", "kernels"), path
+        assert path.name.split("_")[0] in ("engine", "kernels"), path
 
 
 def test_every_raytrace_module_with_kernels_is_in_the_stamp():
-    """raytrace._kernels stamps _fill*.py, _kernels.py and worlds.py: a new module whose
+    """raytrace.engine.kernel stamps the engine's files and worlds.py: a new module whose
     compiled routines the kernels call must match those patterns (or be stamped too)."""
-    source = (ROOT / "raytrace" / "_kernels.py").read_text()
+    source = (ROOT / "raytrace" / "engine" / "kernel.py").read_text()
     patterns = re.search(r'drop_stale_caches\(__file__, \(([^)]*)\)', source).group(1)
     stamped = [p.strip().strip('"') for p in patterns.split(",") if p.strip()]
-    compiled = sorted(path.name for path in (ROOT / "raytrace").glob("*.py")
-                      if "@_jit" in path.read_text())
-    assert compiled, "no compiled module found: the scan is broken"
-    for name in compiled:
-        assert any(pathlib.PurePath(name).match(p) for p in stamped), (name, stamped)
+    engine = ROOT / "raytrace" / "engine"
+    compiled = sorted(path for path in [*engine.glob("*.py"), ROOT / "raytrace" / "worlds.py"]
+                      if "_jit" in path.read_text())
+    assert len(compiled) >= 2, "no compiled module found: the scan is broken"
+    for path in compiled:
+        relative = pathlib.PurePath(os.path.relpath(path, engine))
+        assert any(relative.match(p) for p in stamped), (relative, stamped)

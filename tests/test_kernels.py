@@ -6,8 +6,9 @@ from hypothesis import given, strategies as st
 
 import samplers
 from raytrace import builtin_scenes, load_scene, render
-from raytrace import _kernels
-from raytrace._compiled import NUMBA_MIN_RAYS, choose_engine, compiled_forms, draw_groups
+from raytrace.engine import blocks
+from raytrace.engine.choice import NUMBA_MIN_RAYS, choose_engine
+from raytrace.engine.plan import compiled_forms, draw_groups
 from raytrace import camera_samples, sample_groups
 from raytrace.scene import scene_from_dict
 from raytrace.worlds import MeshWorld, checkerboard_mesh
@@ -31,8 +32,8 @@ def test_kernel_owen_scramble_is_the_numpy_one(x, seed):
 
 def test_quarter_wave_sin_and_cos_are_within_one_ulp_of_libm():
     x = np.linspace(-np.pi / 4, np.pi / 4, 200_001)
-    sin = np.array([_kernels._sin_quarter(v) for v in x[::97]])
-    cos = np.array([_kernels._cos_quarter(v) for v in x[::97]])
+    sin = np.array([blocks._sin_quarter(v) for v in x[::97]])
+    cos = np.array([blocks._cos_quarter(v) for v in x[::97]])
     ref_sin, ref_cos = np.sin(x[::97]), np.cos(x[::97])
     assert np.all(np.abs(sin - ref_sin) <= np.spacing(np.abs(ref_sin)) + 1e-300)
     assert np.all(np.abs(cos - ref_cos) <= np.spacing(ref_cos))
@@ -71,7 +72,7 @@ def test_engines_give_the_same_bytes_where_the_arithmetic_is_the_same(name, spp)
 def test_pairwise_sum_is_numpys_row_sum(values, pad):
     row = np.asarray(values)
     flat = np.concatenate([np.full(pad, 7.0), row])
-    assert _kernels.pairwise_sum(flat, pad, len(row)) == row.reshape(1, -1).sum(axis=1)[0]
+    assert blocks.pairwise_sum(flat, pad, len(row)) == row.reshape(1, -1).sum(axis=1)[0]
 
 
 @pytest.mark.parametrize("aperture,disk_map", [("disk", "polar"), ("square", "concentric")])
@@ -123,7 +124,7 @@ def test_rays_parallel_to_the_plane_see_the_background():
 
 
 def test_engine_choice(monkeypatch):
-    import raytrace._compiled as compiled
+    import raytrace.engine.choice as compiled
 
     world = load_scene("checker-front").world
     monkeypatch.setattr(compiled, "kernels_loaded", lambda: False)
@@ -150,7 +151,7 @@ def test_kernels_loaded_tells_a_fresh_process_from_a_warm_one():
     import subprocess
     import sys
 
-    script = ("from raytrace._compiled import kernels_loaded\n"
+    script = ("from raytrace.engine.choice import kernels_loaded\n"
               "from raytrace import render, load_scene\n"
               "print(kernels_loaded())\n"
               "render('checker-front', 'jittered', 1, engine='numba', rng=0)\n"

@@ -342,8 +342,9 @@ def fixed_owen_drawing(n, dim=2, *, rng=None, batch=None):
 
 
 def _forms():
-    """Deterministic plugins with a 'strata' or 'digits' form: true ones, whose build
-    is their layout's rule, and lying ones, whose build ignores the draws."""
+    """Deterministic plugins with jittered's or sobol-owen's kind of form (uniforms;
+    digits and seeds) and no pattern: ones that draw nothing, and ones that take the
+    built-in's draws and ignore them."""
     import samplers
 
     def uniforms(gen, count, n, dim):
@@ -355,15 +356,12 @@ def _forms():
     def seeds_ignored(draws, n, dim):
         return _owen().build(_fixed_seeds(None, len(draws[1]), n, dim), n, dim)
 
-    strata = {"layout": "strata", "grid": samplers.balanced_factors}
     return {
         "test-centres": (cell_centres, samplers.CompiledForm(
-            lambda gen, count, n, dim: np.full((count, n, dim), 0.5), _centres, **strata)),
-        "test-centres-lying": (centres_drawing, samplers.CompiledForm(uniforms, ignoring, **strata)),
-        "test-owen-fixed": (fixed_owen, samplers.CompiledForm(_fixed_seeds, _owen().build,
-                                                              layout="digits")),
-        "test-owen-lying": (fixed_owen_drawing, samplers.CompiledForm(_owen().draw, seeds_ignored,
-                                                                      layout="digits")),
+            lambda gen, count, n, dim: np.full((count, n, dim), 0.5), _centres)),
+        "test-centres-lying": (centres_drawing, samplers.CompiledForm(uniforms, ignoring)),
+        "test-owen-fixed": (fixed_owen, samplers.CompiledForm(_fixed_seeds, _owen().build)),
+        "test-owen-lying": (fixed_owen_drawing, samplers.CompiledForm(_owen().draw, seeds_ignored)),
     }
 
 
@@ -384,7 +382,7 @@ def plugin_forms():
                                         ("test-owen-lying", "sobol-owen")])
 def test_a_plugins_form_is_rendered_from_its_own_draws(plugin_forms, name, like):
     """Not from the renderer's Philox streams: a deterministic plugin renders one image
-    for every seed, on both engines, and not the built-in sampler its layout copies."""
+    for every seed, on both engines, and not the built-in sampler whose draws it takes."""
     from raytrace import render
 
     scene = _tiny("checker-pinhole")                 # the pixel group alone: no padding draws
@@ -397,31 +395,26 @@ def test_a_plugins_form_is_rendered_from_its_own_draws(plugin_forms, name, like)
     assert np.array_equal(images["numpy", 0], render(scene, plugin_forms[name][0], 16, rng=5))
 
 
-def test_check_form_refuses_a_build_that_is_not_its_layouts_rule(plugin_forms):
+def test_check_form_passes_a_plugins_own_draws_and_builds(plugin_forms):
+    """A form that draws what its sampler draws and builds what it returns passes,
+    whether or not the build uses the draws (the sampler does the same)."""
     import samplers
 
-    samplers.check_form("test-centres")
-    samplers.check_form("test-owen-fixed")
-    with pytest.raises(ValueError, match=r"the form of 'test-centres-lying' says layout 'strata', "
-                                         r"but its build is not \(u \+ cell\) / grid of its "
-                                         r"uniforms: \d+ of \d+ values differ \(n=1, dim=1, "):
-        samplers.check_form("test-centres-lying")
-    with pytest.raises(ValueError, match=r"the form of 'test-owen-lying' says layout 'digits', "
-                                         r"but its build is not the Owen scramble of its digits"):
-        samplers.check_form("test-owen-lying")
+    for name in plugin_forms:
+        samplers.check_form(name)
 
 
 @pytest.mark.parametrize("scene", ["rect-defocus", "motion"])
 @pytest.mark.parametrize("source", ["jittered", "sobol-owen"])
-def test_both_engines_agree_on_a_plugins_strata_and_digits_forms(scene, source):
-    """A plugin with jittered's (or sobol-owen's) form, minus the built-in's leave to be
-    streamed: drawn by its generator on both engines, padded lens and time included."""
+def test_both_engines_agree_on_a_plugins_form_without_a_pattern(scene, source):
+    """A plugin with jittered's (or sobol-owen's) form minus its pattern: drawn by its
+    generator on both engines, padded lens and time included."""
     import dataclasses
 
     import samplers
     from raytrace import render
 
-    form = dataclasses.replace(samplers.info(source).compiled, uniform_draws=False)
+    form = dataclasses.replace(samplers.info(source).compiled, pattern=None)
     samplers.register("test-own-draws", samplers.get(source), compiled=form)
     try:
         samplers.check_form("test-own-draws", counts=(4, 16), dims=(1, 2))

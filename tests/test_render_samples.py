@@ -10,7 +10,8 @@ from hypothesis import given, settings, strategies as st
 
 import raytrace
 import samplers
-from raytrace import _kernels, render, render_samples
+from raytrace import render, render_samples
+from samplers.kernels import available
 from raytrace.camera import ThinLensCamera
 from raytrace.worlds import MeshWorld, rectangles_mesh, world_in_camera
 
@@ -18,7 +19,7 @@ _render = sys.modules["raytrace.render"]     # the module; raytrace.render is th
 # a pinhole scene (pixel samples only), a lens (pixel and lens) and motion (pixel and time)
 SCENES = {"pinhole": "checker-pinhole", "lens": "rect-defocus", "time": "motion"}
 COLUMNS, ROWS = 6, 4
-ENGINES = ["numpy"] + (["numba"] if _kernels.available() else [])
+ENGINES = ["numpy"] + (["numba"] if available() else [])
 
 
 def tiny(kind, columns=COLUMNS, rows=ROWS):

@@ -98,19 +98,20 @@ def test_a_sampler_without_a_form_is_drawn_by_numpy_and_traced(lattice):
         samplers.unregister("test-lattice-plain")
 
 
-@pytest.mark.parametrize("layout", ["strata", "digits"])
-def test_the_per_sample_layouts_serve_new_samplers_too(layout):
-    """A sampler that declares the jittered or Owen layout is rebuilt per sample."""
-    source = {"strata": "jittered", "digits": "sobol-owen"}[layout]
+@pytest.mark.parametrize("source", ["jittered", "sobol-owen", "oa"])
+def test_a_new_sampler_with_a_built_in_pattern_renders_as_the_built_in(source):
+    """The renderer asks for the pattern, not the name: a new sampler carrying a built-in's
+    form draws the built-in's points from the same streams, on both engines."""
     form = samplers.info(source).compiled
-    samplers.register(f"test-{layout}", samplers.get(source), compiled=form)
+    samplers.register(f"test-{source}", samplers.get(source), compiled=form)
     try:
         for scene in ("rect-defocus", "motion"):
-            a = render(scene, f"test-{layout}", 16, rng=2, engine="numba")
-            b = render(scene, source, 16, rng=2, engine="numpy")
-            assert np.max(np.abs(a - b)) <= 1e-12
+            expected = render(scene, source, 16, rng=2, engine="numpy")
+            for engine in ("numpy", "numba"):
+                got = render(scene, f"test-{source}", 16, rng=2, engine=engine)
+                assert np.max(np.abs(got - expected)) <= 1e-12
     finally:
-        samplers.unregister(f"test-{layout}")
+        samplers.unregister(f"test-{source}")
 
 
 def test_joint_with_a_dimension_the_sampler_cannot_make_is_the_numpy_error():

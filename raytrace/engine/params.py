@@ -1,5 +1,5 @@
 """The camera and the analytic worlds as the float64 vectors the kernels read
-(`raytrace._kernels`)."""
+(`raytrace.engine.kernel`)."""
 
 from __future__ import annotations
 
