@@ -70,7 +70,7 @@ def main():
 def poisson_against_scipy(n=256, rounds=7, patterns=20, target_ms=20.0):
     """Median ms per n-point 2D pattern of `poisson` (after its first call) and of scipy's
     fill_space at the same first radius, in ``rounds`` alternating rounds."""
-    from samplers._poisson import start_radius
+    from samplers.families.poisson import start_radius
 
     start = time.perf_counter()
     samplers.poisson(n, 2, rng=0)

@@ -13,37 +13,37 @@ which calling a `SamplerInfo` applies to every sampler, a plugin's included.
 samples from as pure functions of their index.
 """
 
-from ._cmj import cmj, cmj_patterns
+from .families.cmj import cmj
 from ._disk import DISK_MAPS, concentric_map, disk_map, naive_map, polar_map
 from ._factor import balanced_factors
 from ._groups import PAIRINGS, padding_draws, random_orders, stratified_groups
 from ._integers import fair_integers, modulo_counts
-from ._nqueens import nqueens, nqueens_base, nqueens_patterns
-from ._lattice import (fibonacci_index, generating_vector, kronecker, kronecker_alpha,
-                       kronecker_table, lattice, lattice_table, shifted_points)
-from ._oa import bose_array, oa, oa_from_permutations, oa_jittered, oa_runs
-from ._owen import nested_uniform_scramble, sobol_owen
-from ._pmj import pmj02, pmj02_from_draws, sibling_xors as pmj02_xors
-from ._poisson import poisson
-from ._qmc import first_primes, halton, halton_digits, sobol, sobol_directions, sobol_from_draws
+from .families.nqueens import nqueens
+from .families.lattice import (fibonacci_index, generating_vector, kronecker, kronecker_alpha,
+                               kronecker_table, lattice, lattice_table)
+from .families.oa import bose_array, oa, oa_jittered
+from .families.owen import nested_uniform_scramble, sobol_owen
+from .families.pmj import pmj02
+from .families.poisson import poisson
+from .families.qmc import halton, sobol
 from ._registry import SamplerInfo, get, info, names, register, resolve, unregister
 from . import _builtin  # noqa: F401  (registers the built-in samplers)
 from ._check_form import check_form, check_pattern
 from ._source import CompiledForm, check_points
-from ._stratified import grid4d, jittered, multijitter, nrooks, uniform
+from .families.stratified import grid4d, jittered, multijitter, nrooks, uniform
 from ._pattern import NO_TABLES, StreamPattern
 from ._streams import (bounded, fisher_yates, key_words, philox4x32, stream_uniforms, stream_words,
                        word_uniforms)
-from ._bluenoise import dithered, void_and_cluster
-from ._zsobol import zsobol, zsobol_joint, zsobol_plain
+from .families.bluenoise import dithered, void_and_cluster
+from .families.zsobol import zsobol, zsobol_joint, zsobol_plain
 from ._validate import ONE_MINUS, as_generator, available_memory, check_batch, check_int, check_memory
 
 __all__ = [
     "NO_TABLES", "StreamPattern", "check_pattern", "fisher_yates", "stream_uniforms", "stream_words", "CompiledForm", "DISK_MAPS", "dithered", "void_and_cluster", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "as_generator",
-    "available_memory", "balanced_factors", "bounded", "check_batch", "check_form", "check_int", "check_points", "check_memory", "cmj", "cmj_patterns", "concentric_map", "disk_map",
+    "available_memory", "balanced_factors", "bounded", "check_batch", "check_form", "check_int", "check_points", "check_memory", "cmj", "concentric_map", "disk_map",
     "fair_integers", "get", "grid4d", "halton", "info", "jittered", "key_words", "modulo_counts",
     "multijitter", "naive_map", "fibonacci_index", "generating_vector", "kronecker",
-    "kronecker_alpha", "kronecker_table", "lattice", "lattice_table", "shifted_points", "names", "nqueens", "nqueens_base", "nqueens_patterns",
-    "nested_uniform_scramble", "nrooks", "oa", "oa_from_permutations", "oa_jittered", "oa_runs", "padding_draws", "bose_array", "philox4x32", "pmj02", "pmj02_from_draws", "pmj02_xors", "poisson", "polar_map", "random_orders",
-    "register", "resolve", "sobol", "sobol_directions", "sobol_from_draws", "first_primes", "halton_digits", "sobol_owen", "stratified_groups", "uniform", "unregister", "word_uniforms", "zsobol", "zsobol_joint", "zsobol_plain",
+    "kronecker_alpha", "kronecker_table", "lattice", "lattice_table", "names", "nqueens",
+    "nested_uniform_scramble", "nrooks", "oa", "oa_jittered", "padding_draws", "bose_array", "philox4x32", "pmj02", "poisson", "polar_map", "random_orders",
+    "register", "resolve", "sobol", "sobol_owen", "stratified_groups", "uniform", "unregister", "word_uniforms", "zsobol", "zsobol_joint", "zsobol_plain",
 ]

@@ -2,26 +2,26 @@
 
 Claims are what `samplab audit` checks beyond the defaults (see `SamplerInfo`);
 compiled forms are what the renderer's kernels draw (`samplers._source`). Poisson has
-no form: compiled dart throwing from one seed per pattern (`samplers._poisson`), which
+no form: compiled dart throwing from one seed per pattern (`samplers.families.poisson`), which
 could carry a 'points' form. The screen samplers' forms are 'screen' layouts: the
 image's draws, and patterns built from the pixels' coordinates.
 """
 
 from __future__ import annotations
 
-from ._bluenoise import DITHERED_FORM, dithered
-from ._cmj import CMJ_FORM, cmj
-from ._lattice import KRONECKER_FORM, LATTICE_FORM, fibonacci_index, kronecker, lattice
-from ._nqueens import NQUEENS_FORM, nqueens
-from ._oa import OA_FORM, OA_JITTERED_FORM, oa, oa_accepts, oa_jittered
-from ._owen import SOBOL_OWEN_FORM, sobol_owen
-from ._pmj import PMJ02_FORM, pmj02
-from ._poisson import poisson
-from ._qmc import HALTON_FORM, SOBOL_FORM, halton, sobol
+from .families.bluenoise import DITHERED_FORM, dithered
+from .families.cmj import CMJ_FORM, cmj
+from .families.lattice import KRONECKER_FORM, LATTICE_FORM, fibonacci_index, kronecker, lattice
+from .families.nqueens import NQUEENS_FORM, nqueens
+from .families.oa import OA_FORM, OA_JITTERED_FORM, oa, oa_accepts, oa_jittered
+from .families.owen import SOBOL_OWEN_FORM, sobol_owen
+from .families.pmj import PMJ02_FORM, pmj02
+from .families.poisson import poisson
+from .families.qmc import HALTON_FORM, SOBOL_FORM, halton, sobol
 from ._registry import register
-from ._stratified import (JITTERED_FORM, MULTIJITTER_FORM, NROOKS_FORM, UNIFORM_FORM, grid4d, jittered,
+from .families.stratified import (JITTERED_FORM, MULTIJITTER_FORM, NROOKS_FORM, UNIFORM_FORM, grid4d, jittered,
                           multijitter, nrooks, uniform)
-from ._zsobol import (ZSOBOL_FORM, ZSOBOL_JOINT_FORM, ZSOBOL_PLAIN_FORM, zsobol, zsobol_accepts,
+from .families.zsobol import (ZSOBOL_FORM, ZSOBOL_JOINT_FORM, ZSOBOL_PLAIN_FORM, zsobol, zsobol_accepts,
                       zsobol_joint, zsobol_plain)
 
 _NET = {"latin": "power-of-two", "t_value": 0, "progressive": True, "rmse_class": "net"}

@@ -158,7 +158,9 @@ def _shape(args, keywords):
 
 def _raised_in_samplers(exc):
     frames = traceback.extract_tb(exc.__traceback__)
-    return bool(frames) and os.path.dirname(os.path.abspath(frames[-1].filename)) == _HERE
+    # samplers/ and its families/ and kernels/ folders
+    folder = os.path.dirname(os.path.abspath(frames[-1].filename)) if frames else ""
+    return folder == _HERE or folder.startswith(_HERE + os.sep)
 
 
 def _location(exc, own=None):

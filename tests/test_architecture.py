@@ -64,7 +64,7 @@ def graph():
 def test_the_walk_sees_the_imports_it_must():
     edges = graph()
     assert "raytrace.samples" in edges["raytrace.render"]
-    assert "samplers._validate" in edges["samplers._stratified"]
+    assert "samplers._validate" in edges["samplers.families.stratified"]
     assert "raytrace.render" in edges["raytrace.exact._estimate"]       # inside a function
     assert "samplers.kernels" in edges["raytrace.engine.kernel"]                 # from x import y
 

@@ -10,7 +10,7 @@ from hypothesis import given, settings, strategies as st
 
 import samplers
 from raytrace import load_scene, render
-from samplers._galois import field_tables, prime_power
+from samplers.families.galois import field_tables, prime_power
 
 # s: primes, powers of two and an odd prime power (9 = 3^2, 27 = 3^3, 25 = 5^2)
 LEVELS = [2, 3, 4, 5, 7, 8, 9, 11, 16, 25, 27]

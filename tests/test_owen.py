@@ -7,7 +7,7 @@ from scipy.special import erf
 
 import samplers
 from analysis.convergence import convergence
-from samplers._owen import reverse_bits, sobol_base
+from samplers.families.owen import reverse_bits, sobol_base
 
 from test_samplers_strata import elementary_intervals_ok
 
@@ -51,7 +51,7 @@ def test_smooth_integrand_variance_falls_like_n_to_the_minus_three():
 def test_the_shipped_sobol_table_is_scipys():
     """samplers/data/sobol_directions.npy spares a render the scipy.stats import; it must
     hold exactly scipy's direction numbers."""
-    import samplers._qmc as qmc
+    import samplers.families.qmc as qmc
 
     table = qmc._direction_table()
     assert table.shape == (qmc._TABLE_DIMS, qmc._TABLE_BITS) and table.dtype == np.uint32

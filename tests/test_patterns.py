@@ -161,7 +161,7 @@ def test_a_pattern_not_compiled_for_the_signature_is_refused():
     with pytest.raises(TypeError, match="kernel must be a compiled pattern"):
         samplers.StreamPattern(not_compiled, lambda *a: None)
     with pytest.raises(TypeError, match="numpy must be callable"):
-        samplers.StreamPattern("samplers.kernels._stratified:uniform_pattern", 3)
+        samplers.StreamPattern("samplers.families.stratified_kernel:uniform_pattern", 3)
     from samplers.kernels import jit
 
     other = jit(lambda pixels, first: None)

@@ -17,6 +17,7 @@ from scipy.stats import chisquare, kstest
 
 import raytrace
 import samplers
+import samplers.families.oa
 from raytrace.engine.plan import Plan, stream_plan
 from raytrace.samples import sample_groups
 from samplers import nested_uniform_scramble, philox4x32
@@ -130,7 +131,7 @@ def test_an_oa_pattern_is_an_orthogonal_array_with_uniform_level_permutations():
     patterns = numpy_points("oa", 77, np.arange(6000), 9, 2, 3)
     first = (patterns[:, 0, 0] * 3).astype(int)
     assert chisquare(np.bincount(first, minlength=3)).pvalue > 1e-3
-    runs, _ = samplers.oa_runs(3, 2)
+    runs, _ = samplers.families.oa.oa_runs(3, 2)
     second = (patterns[:, int(np.flatnonzero(runs[:, 0] == 1)[0]), 0] * 3).astype(int)
     pairs = np.bincount(first * 3 + second, minlength=9)
     assert np.all(pairs[[0, 4, 8]] == 0)

@@ -12,6 +12,9 @@ from scipy import stats
 
 import raytrace
 import samplers
+import samplers.families.pmj
+import samplers.families.nqueens
+import samplers.families.cmj
 from raytrace.engine.plan import PURPOSE_PADDING, Plan, stream_plan
 from raytrace.samples import sample_groups
 from samplers import bounded, fisher_yates, stream_words, word_uniforms
@@ -23,9 +26,9 @@ COUNTS = {
     "nqueens": [1, 4, 5, 6, 7, 8, 9, 12, 16, 25, 32, 35, 64, 100, 256],
     "pmj02": [1, 2, 3, 5, 8, 16, 17, 31, 64, 100, 256, 1000],
 }
-KERNELS = {"cmj": "samplers.kernels._cmj:cmj_pattern",
-           "nqueens": "samplers.kernels._nqueens:nqueens_pattern",
-           "pmj02": "samplers.kernels._pmj:pmj02_pattern"}
+KERNELS = {"cmj": "samplers.families.cmj_kernel:cmj_pattern",
+           "nqueens": "samplers.families.nqueens_kernel:nqueens_pattern",
+           "pmj02": "samplers.families.pmj_kernel:pmj02_pattern"}
 
 
 def _pattern(name):
@@ -83,14 +86,14 @@ def test_the_forms_name_their_compiled_pattern_and_serve_2d_alone(name):
     ints, floats = pattern.tables_for(16, 2)
     assert ints.dtype == np.int64 and ints.flags.c_contiguous and ints.flags.writeable
     if name == "nqueens":
-        from samplers._nqueens import TRANSFORM_EXTRA
-        from samplers.kernels import _nqueens
+        from samplers.families.nqueens import TRANSFORM_EXTRA
+        from samplers.families import nqueens_kernel as _nqueens
 
-        assert np.array_equal(ints[0], samplers.nqueens_base(16)[0])
+        assert np.array_equal(ints[0], samplers.families.nqueens.nqueens_base(16)[0])
         assert int(_nqueens.TRANSFORM_EXTRA) == TRANSFORM_EXTRA
         assert pattern.tables_for(2, 2) is None and pattern.tables_for(3, 2) is None
     if name == "pmj02":
-        from samplers._pmj import sibling_xors
+        from samplers.families.pmj import sibling_xors
 
         assert np.array_equal(ints, sibling_xors())
 
@@ -108,7 +111,7 @@ def test_kenslers_hashed_permutation_is_not_uniform_and_the_engines_shuffles_are
     the cmj pattern keeps Kensler's (its sample order is the hashed permutation of its
     index), while the engine's padding permutation (Fisher-Yates over the words of
     purpose 1) is uniform in pairs too."""
-    from samplers._cmj import permute
+    from samplers.families.cmj import permute
 
     count = 200_000
     patterns = np.arange(1, count + 1, dtype=np.uint32)[None, :] * np.uint32(0x9E3779B1)
@@ -135,7 +138,7 @@ def test_kenslers_hashed_permutation_is_not_uniform_and_the_engines_shuffles_are
 def test_a_cmj_pattern_is_kenslers_for_the_pattern_index_of_its_word():
     """Each pixel's pattern is `samplers.cmj`'s construction (`cmj_patterns`) for the
     pattern index 1 + bounded(w, 2^32 - 1) of word 0 of its counter (0, pixel, purpose,
-    0), jittered on the m x q grid and Latin; and `samplers.kernels.cmj_point`, the
+    0), jittered on the m x q grid and Latin; and `samplers.families.cmj_kernel.cmj_point`, the
     per-point routine, makes the same numbers."""
     k0, k1 = samplers.key_words(31)
     for spp in (1, 2, 6, 7, 12, 16, 30):
@@ -144,13 +147,13 @@ def test_a_cmj_pattern_is_kenslers_for_the_pattern_index_of_its_word():
             patterns = _numpy_points("cmj", 31, np.arange(20), spp, purpose)
             word = samplers.philox4x32(0, np.arange(20, dtype=np.uint64), purpose, 0, k0, k1)[0]
             index = 1 + (word.astype(np.uint64) * np.uint64(2**32 - 1) >> np.uint64(32))
-            assert np.array_equal(patterns, samplers.cmj_patterns(index, spp))
+            assert np.array_equal(patterns, samplers.families.cmj.cmj_patterns(index, spp))
             for pattern in patterns:
                 for axis in (0, 1):
                     assert sorted((pattern[:, axis] * spp).astype(int)) == list(range(spp))
                 assert len({(int(x * m), int(y * q)) for x, y in pattern}) == spp
     import numba
-    from samplers.kernels import cmj_point
+    from samplers.families.cmj_kernel import cmj_point
 
     @numba.njit
     def points(indices, n, m, q):
@@ -163,21 +166,21 @@ def test_a_cmj_pattern_is_kenslers_for_the_pattern_index_of_its_word():
     indices = np.random.default_rng(0).integers(1, 2**32, 40, dtype=np.uint64)
     for n in (1, 3, 4, 17, 64, 100, 1024):
         m, q = samplers.balanced_factors(n, 2)
-        assert np.array_equal(points(indices, n, m, q), samplers.cmj_patterns(indices, n))
+        assert np.array_equal(points(indices, n, m, q), samplers.families.cmj.cmj_patterns(indices, n))
 
 
 def test_an_nqueens_pattern_is_the_samplers_construction_from_its_words():
-    """The sampler's own construction (`samplers.nqueens_patterns`) from the shift and
+    """The sampler's own construction (`samplers.families.nqueens.nqueens_patterns`) from the shift and
     flips of the counter (0, pixel, purpose, 1) and the jitter of (j, pixel, purpose,
     0); every pattern Latin with at most the base's diagonal conflicts, each of the 8
     symmetries and every shift drawn."""
-    from samplers._nqueens import plain_conflicts
+    from samplers.families.nqueens import plain_conflicts
 
     k0, k1 = samplers.key_words(11)
     pixels = np.arange(400, dtype=np.uint64)
     for spp in (1, 4, 5, 7, 12, 16):
         patterns = _numpy_points("nqueens", 11, pixels, spp, 2)
-        base, conflicts = samplers.nqueens_base(spp)
+        base, conflicts = samplers.families.nqueens.nqueens_base(spp)
         w0, w1, w2, _ = samplers.philox4x32(0, pixels, 2, 1, k0, k1)
         shifts = np.stack([bounded(w0, spp), bounded(w1, spp)], axis=1)
         flips = np.stack([(w2.astype(np.uint64) >> np.uint64(29 + b)) & np.uint64(1)
@@ -185,7 +188,7 @@ def test_an_nqueens_pattern_is_the_samplers_construction_from_its_words():
         words = samplers.philox4x32(np.arange(spp, dtype=np.uint64)[None, :], pixels[:, None],
                                     2, 0, k0, k1)
         jitter = np.stack([word_uniforms(words[0]), word_uniforms(words[1])], -1)
-        assert np.array_equal(patterns, samplers.nqueens_patterns(shifts, flips, jitter))
+        assert np.array_equal(patterns, samplers.families.nqueens.nqueens_patterns(shifts, flips, jitter))
         for pattern in patterns[:50]:
             cells = (pattern * spp).astype(int)
             for axis in (0, 1):
@@ -198,7 +201,7 @@ def test_an_nqueens_pattern_is_the_samplers_construction_from_its_words():
 
 
 def test_a_pmj02_pattern_is_the_construction_of_its_53_bit_words():
-    """`samplers.pmj02_from_draws` of the draws w0 << 21 | w1 >> 11 and w2 << 21 | w3 >> 11
+    """`samplers.families.pmj.pmj02_from_draws` of the draws w0 << 21 | w1 >> 11 and w2 << 21 | w3 >> 11
     of each sample's counter (j, pixel, purpose, 0); every power-of-two prefix a (0, k,
     2)-net."""
     from analysis.audit import net_t
@@ -211,7 +214,7 @@ def test_a_pmj02_pattern_is_the_construction_of_its_53_bit_words():
         w = [np.asarray(x, dtype=np.uint64) for x in w]
         draws = np.stack([(w[0] << np.uint64(21)) | (w[1] >> np.uint64(11)),
                           (w[2] << np.uint64(21)) | (w[3] >> np.uint64(11))], axis=-1)
-        assert np.array_equal(patterns, samplers.pmj02_from_draws(draws))
+        assert np.array_equal(patterns, samplers.families.pmj.pmj02_from_draws(draws))
         for pattern in patterns[:10]:
             for m in range(spp.bit_length()):
                 digits = (pattern[:2 ** m] * 2 ** m).astype(np.int64)

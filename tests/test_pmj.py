@@ -7,8 +7,8 @@ from scipy import stats
 
 import samplers
 from analysis.convergence import convergence
-from samplers._pmj import _sibling_xors, _sobol_first_two
-from samplers._qmc import _sobol_direction_numbers
+from samplers.families.pmj import _sibling_xors, _sobol_first_two
+from samplers.families.qmc import _sobol_direction_numbers
 
 from test_samplers_strata import elementary_intervals_ok
 

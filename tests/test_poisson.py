@@ -10,9 +10,9 @@ from scipy.spatial.distance import pdist
 from scipy.stats import qmc
 
 import samplers
-from samplers._poisson import (poisson_build, poisson_draws, saturated, start_radius,
+from samplers.families.poisson import (poisson_build, poisson_draws, saturated, start_radius,
                                thin_reference)
-from samplers._poisson_kernel import thin
+from samplers.families.poisson_kernel import thin
 
 sizes = st.integers(1, 400)
 dims = st.integers(1, 3)

@@ -8,8 +8,9 @@ from hypothesis import given, strategies as st
 from scipy.stats import chisquare, qmc
 
 import samplers
-from samplers._nqueens import plain_conflicts, toroidal_conflicts
-from samplers._qmc import _sobol_direction_numbers, scrambled_sobol_u32
+import samplers.families.nqueens
+from samplers.families.nqueens import plain_conflicts, toroidal_conflicts
+from samplers.families.qmc import _sobol_direction_numbers, scrambled_sobol_u32
 
 
 def cells_of(points, counts):
@@ -98,14 +99,14 @@ def test_multijitter_both_grids(sampler, n, seed):
 
 
 def test_cmj_permutation_is_a_bijection_for_every_length():
-    from samplers._cmj import permute
+    from samplers.families.cmj import permute
     for length in list(range(1, 70)) + [1000, 4097]:
         out = permute(np.arange(length, dtype=np.uint32), length, np.uint32(0x9E3779B9))
         assert np.array_equal(np.sort(out), np.arange(length))
 
 
 def test_cmj_jitters_differ_although_pattern_zero_would_tie_them():
-    from samplers._cmj import randfloat
+    from samplers.families.cmj import randfloat
     s = np.arange(16, dtype=np.uint32)
     zero = np.uint32(0)
     # Kensler's seeds p * constant all vanish at p = 0: x and y jitter coincide.
@@ -120,7 +121,7 @@ def test_cmj_jitters_differ_although_pattern_zero_would_tie_them():
 def test_nqueens_diagonal_conflicts_bounded_by_base(n, seed):
     if n in (2, 3):
         return
-    base, bound = samplers.nqueens_base(n)
+    base, bound = samplers.families.nqueens.nqueens_base(n)
     assert toroidal_conflicts(np.asarray(base)) == bound
     if math.gcd(n, 6) == 1:
         assert bound == 0
@@ -133,7 +134,7 @@ def test_nqueens_diagonal_conflicts_bounded_by_base(n, seed):
 
 def test_nqueens_required_conflict_bounds_up_to_32():
     for n in [1] + list(range(4, 33)):
-        bound = samplers.nqueens_base(n)[1]
+        bound = samplers.families.nqueens.nqueens_base(n)[1]
         assert bound == 0 if math.gcd(n, 6) == 1 else bound <= 4, (n, bound)
 
 
@@ -222,7 +223,7 @@ def test_poisson_exactly_n_points_well_spread(n, seed):
 def test_the_stored_nqueens_bases_are_what_the_search_returns():
     """samplers/data/nqueens_bases.npz caches the seeded search for the common counts
     (0.3-3 s each); the cheap ones are recomputed here, every one is checked."""
-    from samplers._nqueens import TABLE_COUNTS, _search, _stored_bases, toroidal_conflicts
+    from samplers.families.nqueens import TABLE_COUNTS, _search, _stored_bases, toroidal_conflicts
 
     stored = _stored_bases()
     assert sorted(stored) == list(TABLE_COUNTS)
@@ -232,4 +233,4 @@ def test_the_stored_nqueens_bases_are_what_the_search_returns():
         assert sorted(perm.tolist()) == list(range(n))
         # the search stops at 2 conflicts (3 for multiples of 3) or its step budget
         assert toroidal_conflicts(perm) <= max(3, n // 8), n
-    assert samplers.nqueens_base(256)[0].tolist() == stored[256].tolist()
+    assert samplers.families.nqueens.nqueens_base(256)[0].tolist() == stored[256].tolist()

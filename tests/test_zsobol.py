@@ -10,7 +10,7 @@ from hypothesis import given, settings, strategies as st
 import samplers
 from analysis.audit import net_t
 from raytrace import load_scene, render
-from samplers._zsobol import permute_digits
+from samplers.families.zsobol import permute_digits
 
 from test_owen import integrands, z_scores
 
@@ -52,7 +52,7 @@ def test_joint_blocks_have_the_t_values_of_sobols_first_block(log2n, dim, seed):
     """zsobol-joint: every pixel and every aligned block of pixels is an aligned block
     of one dim-dimensional Sobol sequence (scrambled), so each pair of dimensions has
     the t-value of the first 2^m Sobol points in that pair, dimensions (0, 1) t = 0."""
-    from samplers._owen import sobol_base
+    from samplers.families.owen import sobol_base
 
     n, side = 2**log2n, 8
     points = samplers.zsobol_joint(n, dim, rng=seed, batch=side * side, pixels=_grid(side),
@@ -169,7 +169,7 @@ def test_errors_match_pbrt_v4s_own_zsobol_points(spp):
        count=st.integers(1, 40), seed=st.integers(0, 2**63))
 def test_the_compiled_screen_forms_build_the_numpy_patterns(name, log2n, dim, columns, rows, count,
                                                             seed):
-    """The 'screen' forms (samplers.kernels.zsobol_points, dithered_points) against the
+    """The 'screen' forms (samplers.families.screen_kernel.zsobol_points, dithered_points) against the
     numpy samplers, bit for bit, for any pixels of any image size the sampler takes."""
     entry, n = samplers.info(name), 1 << log2n
     gen = np.random.default_rng(seed)

@@ -69,7 +69,7 @@ _ONE, _TWO, _FOUR, _EIGHT, _SIXTEEN = _U(1), _U(2), _U(4), _U(8), _U(16)
 
 @jit(inline=True)
 def _reverse32(x):
-    """`samplers._owen.reverse_bits` on 32 bits held in a uint64."""
+    """`samplers.families.owen.reverse_bits` on 32 bits held in a uint64."""
     x = ((x & _M1) >> _ONE) | ((x & _M2) << _ONE)
     x = ((x & _M3) >> _TWO) | ((x & _M4) << _TWO)
     x = ((x & _M5) >> _FOUR) | ((x & _M6) << _FOUR)
@@ -98,7 +98,7 @@ def pmj02_points(draws, xors):
     """`pmj02`'s patterns from its draws, as float64 (count, n, 2).
 
     ``draws`` (count, n, 2) holds, point by point, the 53-bit integers pmj02 draws
-    (`samplers._pmj.pmj02_draws`); the construction (each new point in the empty
+    (`samplers.families.pmj.pmj02_draws`); the construction (each new point in the empty
     sibling stratum of its XOR partner) is the one of `pmj02`.
     """
     count, n = draws.shape[0], draws.shape[1]

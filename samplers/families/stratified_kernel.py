@@ -1,4 +1,4 @@
-"""Compiled per-pixel patterns of the stratified family (`samplers._stratified`):
+"""Compiled per-pixel patterns of the stratified family (`samplers.families.stratified`):
 uniform, jittered, N-rooks and multi-jittered points from a render's words, number for
 number as the family's numpy patterns make them."""
 
@@ -6,9 +6,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._base import ONE_MINUS, jit, stratum_coordinate
-from ._pattern import pattern
-from ._words import fisher_yates_words, pixel_words, shuffle_words, word_uniform
+from ..kernels._base import ONE_MINUS, jit, stratum_coordinate
+from ..kernels._pattern import pattern
+from ..kernels._words import fisher_yates_words, pixel_words, shuffle_words, word_uniform
 
 
 @pattern

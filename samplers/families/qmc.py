@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ._pattern import NO_TABLES, StreamPattern
-from ._source import CompiledForm
-from ._streams import bounded, fisher_yates, stream_words
-from ._validate import as_generator, check_batch, check_int, finish
+from .._pattern import NO_TABLES, StreamPattern
+from .._source import CompiledForm
+from .._streams import bounded, fisher_yates, stream_words
+from .._validate import as_generator, check_batch, check_int, finish
 
 _TWO32 = 2.0**32
 
@@ -21,7 +21,7 @@ _TWO32 = 2.0**32
 # scipy's direction numbers for the first 32 dimensions and 32 bits (n up to 2**32),
 # shipped so that a render need not import scipy.stats (~0.5 s); made once by
 # scipy_direction_numbers(32, 32) and tested equal to it
-_TABLE = Path(__file__).with_name("data") / "sobol_directions.npy"
+_TABLE = Path(__file__).parent.with_name("data") / "sobol_directions.npy"
 _TABLE_DIMS, _TABLE_BITS = 32, 32
 
 
@@ -312,7 +312,7 @@ def _halton_build(draws, n, dim):
     Point i's coordinate is the sum of its permuted digits' weights position by
     position, the largest weight first, plus the random digits' weights summed in the
     same order: a fixed order of additions, which compiled code repeats bit for bit
-    (`samplers.kernels._qmc.halton_pattern`; a matrix product would sum in the order
+    (`samplers.families.qmc_kernel.halton_pattern`; a matrix product would sum in the order
     of whichever BLAS numpy has).
     """
     count = len(draws[0][0])
@@ -386,8 +386,8 @@ def _halton_tables(n, dim):
 
 
 SOBOL_FORM = CompiledForm(_sobol_draws, _sobol_build,
-                          pattern=StreamPattern("samplers.kernels._qmc:sobol_pattern",
+                          pattern=StreamPattern("samplers.families.qmc_kernel:sobol_pattern",
                                                 _sobol_pattern, _sobol_tables))
 HALTON_FORM = CompiledForm(_halton_draws, _halton_build,
-                           pattern=StreamPattern("samplers.kernels._qmc:halton_pattern",
+                           pattern=StreamPattern("samplers.families.qmc_kernel:halton_pattern",
                                                  _halton_pattern, _halton_tables))

@@ -7,12 +7,12 @@ from math import isqrt
 
 import numpy as np
 
-from ._galois import field_tables, prime_power
-from ._pattern import NO_TABLES, StreamPattern
-from ._source import CompiledForm
-from ._permutations import compiled_decode, permutation_draws, permutations_from_draws
-from ._streams import fisher_yates, stream_words, word_uniforms
-from ._validate import as_generator, check_batch, check_int, finish
+from .galois import field_tables, prime_power
+from .._pattern import NO_TABLES, StreamPattern
+from .._source import CompiledForm
+from .._permutations import compiled_decode, permutation_draws, permutations_from_draws
+from .._streams import fisher_yates, stream_words, word_uniforms
+from .._validate import as_generator, check_batch, check_int, finish
 
 VARIANTS = ("multi-jittered", "jittered")
 
@@ -195,7 +195,7 @@ def _checked_draws(variant):
 
 def _compiled_build(draws, n, dim):
     """oa_build by `samplers.kernels.oa_points` (the same arithmetic, one pass)."""
-    from .kernels import oa_points
+    from ..kernels import oa_points
 
     codes_levels, codes_offsets, uniforms = draws
     if n == 1:
@@ -257,9 +257,9 @@ def _oa_tables(n, dim):
 
 
 OA_FORM = CompiledForm(_checked_draws("multi-jittered"), _compiled_build,
-                       pattern=StreamPattern("samplers.kernels._oa:oa_pattern", _oa_pattern,
+                       pattern=StreamPattern("samplers.families.oa_kernel:oa_pattern", _oa_pattern,
                                              _oa_tables))
 OA_JITTERED_FORM = CompiledForm(
     _checked_draws("jittered"), _compiled_build,
-    pattern=StreamPattern("samplers.kernels._oa:oa_jittered_pattern", _oa_jittered_pattern,
+    pattern=StreamPattern("samplers.families.oa_kernel:oa_jittered_pattern", _oa_jittered_pattern,
                           _oa_tables))

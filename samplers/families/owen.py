@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._pattern import NO_TABLES, StreamPattern
-from ._qmc import _sobol_direction_numbers, scrambled_sobol_u32
-from ._source import CompiledForm
-from ._streams import stream_words
-from ._validate import ONE_MINUS, as_generator, check_batch, check_int, finish
+from .._pattern import NO_TABLES, StreamPattern
+from .qmc import _sobol_direction_numbers, scrambled_sobol_u32
+from .._source import CompiledForm
+from .._streams import stream_words
+from .._validate import ONE_MINUS, as_generator, check_batch, check_int, finish
 
 _U32 = np.uint32
 
@@ -132,7 +132,7 @@ def _owen_tables(n, dim):
 
 
 SOBOL_OWEN_FORM = CompiledForm(_owen_draws, _owen_build,
-                               pattern=StreamPattern("samplers.kernels._owen:owen_pattern",
+                               pattern=StreamPattern("samplers.families.owen_kernel:owen_pattern",
                                                      _owen_pattern, _owen_tables))
 
 

@@ -1,14 +1,14 @@
 """Compiled correlated multi-jittered points (Kensler 2013), one point at a time, as
-`samplers._cmj` builds them (see `samplers.kernels`), and cmj's per-pixel pattern
-(`cmj_pattern`, the compiled half of `samplers._cmj._cmj_pattern`, compiled on first
+`samplers.families.cmj` builds them (see `samplers.kernels`), and cmj's per-pixel pattern
+(`cmj_pattern`, the compiled half of `samplers.families.cmj._cmj_pattern`, compiled on first
 use)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._base import _EIGHT, _FOUR, _MASK32, _ONE, _TWO, _U, ONE_MINUS, jit, philox4x32_words
-from ._pattern import pattern
+from ..kernels._base import _EIGHT, _FOUR, _MASK32, _ONE, _TWO, _U, ONE_MINUS, jit, philox4x32_words
+from ..kernels._pattern import pattern
 
 _K = (np.uint64(0xE170893D), np.uint64(0x0929EB3F), np.uint64(0x6935FA69), np.uint64(0x74DCB303),
       np.uint64(0x9E501CC3), np.uint64(0xC860A3DF))
@@ -19,7 +19,7 @@ _CMJ = (np.uint64(0x51633E2D), np.uint64(0xA511E9B3), np.uint64(0x63D83595), np.
 
 @jit(inline=True)
 def _kensler_round(i, p, w):
-    """One pass of `samplers._cmj._hash_round` on 32-bit values held in uint64."""
+    """One pass of `samplers.families.cmj._hash_round` on 32-bit values held in uint64."""
     i ^= p
     i = (i * _K[0]) & _MASK32
     i ^= p >> np.uint64(16)
@@ -42,7 +42,7 @@ def _kensler_round(i, p, w):
 
 @jit(inline=True)
 def kensler_permute(index, length, pattern):
-    """`samplers._cmj.permute` of one index: Kensler's hashed permutation of
+    """`samplers.families.cmj.permute` of one index: Kensler's hashed permutation of
     range(length) by cycle walking."""
     if length == 1:
         return _U(0)
@@ -51,7 +51,7 @@ def kensler_permute(index, length, pattern):
 
 @jit(inline=True)
 def _kensler_mask(length):
-    """All ones up to the top bit of length - 1 (`samplers._cmj._mask_for`), length >= 2."""
+    """All ones up to the top bit of length - 1 (`samplers.families.cmj._mask_for`), length >= 2."""
     w = _ONE
     while w < _U(length - 1):
         w = (w << _ONE) | _ONE
@@ -70,7 +70,7 @@ def _kensler_walk(index, length, pattern, w):
 
 @jit(inline=True)
 def kensler_randfloat(index, pattern):
-    """`samplers._cmj.randfloat` of one index: Kensler's hashed uniform, i / 2^32."""
+    """`samplers.families.cmj.randfloat` of one index: Kensler's hashed uniform, i / 2^32."""
     i = index ^ pattern
     i ^= i >> np.uint64(17)
     i ^= i >> np.uint64(10)
@@ -88,7 +88,7 @@ def kensler_randfloat(index, pattern):
 @jit(inline=True)
 def _cmj_xy(s, column, row, sx, sy, m, q, x_seed, y_seed):
     """The point of stratum ``s`` (column, row) with sub-cell shuffles (sx, sy), jittered
-    by Kensler's hashed floats under the seeds: `samplers._cmj._cmj_build`'s formula."""
+    by Kensler's hashed floats under the seeds: `samplers.families.cmj._cmj_build`'s formula."""
     jx = kensler_randfloat(s, x_seed)
     jy = kensler_randfloat(s, y_seed)
     x = (float(column) + (float(sy) + jx) / q) / m
@@ -99,7 +99,7 @@ def _cmj_xy(s, column, row, sx, sy, m, q, x_seed, y_seed):
 @jit(inline=True)
 def cmj_point(j, n, m, q, pattern):
     """Point ``j`` (x, y) of `samplers.cmj`'s pattern of index ``pattern`` (in [1, 2^32))
-    on the m x q grid, number for number as `samplers._cmj._cmj_build` makes it."""
+    on the m x q grid, number for number as `samplers.families.cmj._cmj_build` makes it."""
     p = _U(pattern)
     s = kensler_permute(_U(j), n, (p * _CMJ[0]) & _MASK32)
     column, row = s % _U(m), s // _U(m)
@@ -150,7 +150,7 @@ def _sample_order(order, spp, seed, mask):
 
 
 def _uncompiled_cmj_pattern(pixels, first, count, spp, dim, purpose, key0, key1, ints, floats, out):
-    """`samplers._cmj._cmj_pattern`, number for number: each pixel's pattern index
+    """`samplers.families.cmj._cmj_pattern`, number for number: each pixel's pattern index
     ``1 + bounded(w, 2**32 - 1)`` from word 0 of the counter (0, pixel, purpose, 0),
     then `cmj_point`'s construction of every point on the m x q grid ints[0] = (m, q).
 
@@ -207,17 +207,5 @@ def _uncompiled_cmj_pattern(pixels, first, count, spp, dim, purpose, key0, key1,
                                                            row_shuffle[row], m, q, x_seed, y_seed)
 
 
-def __getattr__(name):
-    """`cmj_pattern`: `_uncompiled_cmj_pattern` compiled (`samplers.kernels.pattern`) on
-    first use.
-
-    `samplers.kernels` imports this module for `cmj_point`, and every ``import
-    raytrace`` imports `samplers.kernels`: compiled there, the pattern's eager
-    compilation (a cache load, and the numba typing machinery it pulls in) cost each
-    of those imports ~0.27 s (this module's import 0.28 against 0.004 s) though no
-    render needed it."""
-    if name == "cmj_pattern":
-        compiled = pattern(_uncompiled_cmj_pattern)
-        globals()["cmj_pattern"] = compiled
-        return compiled
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+#: the compiled pattern (`samplers.kernels.pattern`)
+cmj_pattern = pattern(_uncompiled_cmj_pattern)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ._validate import as_generator, check_batch, check_int, finish
+from .._validate import as_generator, check_batch, check_int, finish
 
 # 0.7 of the hexagonal spacing saturates the square with ~1.1 n points in 2D.
 RADIUS_FACTOR = 0.7 * math.sqrt(2.0 / math.sqrt(3.0))
@@ -27,7 +27,7 @@ def poisson_build(seeds: np.ndarray, n: int, dim: int, *, mode: int = -1) -> np.
     """`poisson`'s patterns (count, n, dim) from its seeds. ``mode`` 0 finds neighbours
     by comparing with every point, 1 in the background grid, -1 (default) picks; all
     three give the same bytes."""
-    from ._poisson_kernel import poisson_patterns
+    from .poisson_kernel import poisson_patterns
 
     return poisson_patterns(seeds, n, dim, start_radius(n, dim), CANDIDATES, mode)
 
@@ -39,7 +39,7 @@ def saturated(n: int, dim: int = 2, *, rng=None, radius: float | None = None, mo
     With ``radius`` given, one saturation at that radius, never shrunk (its neighbour
     search chosen as for n = 0 unless ``mode`` says: the grid in 1D and 2D only).
     """
-    from ._poisson_kernel import saturated_set
+    from .poisson_kernel import saturated_set
 
     seed = poisson_draws(as_generator(rng), 1, n, dim)[0]
     if radius is None:
@@ -81,7 +81,7 @@ def poisson(n, dim=2, *, rng=None, batch=None):
     stays at least the saturation radius apart, as in Cook's Poisson-disk
     distribution [2]_.
 
-    The sampler is samplab's own numba kernel (`samplers._poisson_kernel`, compiled and
+    The sampler is samplab's own numba kernel (`samplers.families.poisson_kernel`, compiled and
     cached on first use) for every ``dim``: where the cells around a point would
     outnumber the points (3D below n = 125, 4D below 2401, 5D below 16807, ...)
     neighbours are found by comparison with every point instead of the grid, with the

@@ -7,9 +7,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from ._owen import sobol_owen
-from ._source import CompiledForm
-from ._validate import ONE_MINUS, as_generator, check_batch, check_int, check_pixels
+from .owen import sobol_owen
+from .._source import CompiledForm
+from .._validate import ONE_MINUS, as_generator, check_batch, check_int, check_pixels
 
 MASK_SIDE = 64
 _SIGMA = 1.5
@@ -135,7 +135,7 @@ def _dithered_draws(gen, n, dim):
 
 
 def _dithered_build(draws, n, dim, count, pixels=None, resolution=None):
-    from .kernels import dithered_points
+    from .screen_kernel import dithered_points
 
     base, offsets = draws
     masks = np.stack([void_and_cluster(MASK_SIDE, seed=d) for d in range(dim)])

@@ -6,10 +6,10 @@ from functools import lru_cache
 
 import numpy as np
 
-from ._pattern import StreamPattern
-from ._source import CompiledForm
-from ._streams import stream_words
-from ._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
+from .._pattern import StreamPattern
+from .._source import CompiledForm
+from .._streams import stream_words
+from .._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
 
 # Coordinates are kept as 53-bit fixed-point integers, so every stratum index is
 # exact and every value converts to float64 without rounding.
@@ -76,7 +76,7 @@ def pmj02_draws(gen, count, n):
 
 
 def _pmj02_build(draws, n, dim):
-    from .kernels import pmj02_points
+    from ..kernels import pmj02_points
 
     return pmj02_points(draws, _sibling_xors())
 
@@ -103,7 +103,7 @@ def _pmj02_tables(n, dim):
 
 
 PMJ02_FORM = CompiledForm(lambda gen, count, n, dim: pmj02_draws(gen, count, n), _pmj02_build,
-                          pattern=StreamPattern("samplers.kernels._pmj:pmj02_pattern",
+                          pattern=StreamPattern("samplers.families.pmj_kernel:pmj02_pattern",
                                                 _pmj02_pattern, _pmj02_tables))
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._base import _ONE, ONE_MINUS, jit, owen_coordinate
+from ..kernels._base import _ONE, ONE_MINUS, jit, owen_coordinate
 
 _GOLDEN64, _ODD64 = np.uint64(0x9E3779B97F4A7C15), np.uint64(0xD1B54A32D192ED03)
 _S30, _S27, _S31, _S32 = np.uint64(30), np.uint64(27), np.uint64(31), np.uint64(32)
@@ -15,7 +15,7 @@ _THREE, _TWENTY_FOUR = np.uint64(3), np.uint64(24)
 
 @jit(inline=True)
 def _mix64(z):
-    """`samplers._zsobol._mix` (SplitMix64's finaliser) of one uint64."""
+    """`samplers.families.zsobol._mix` (SplitMix64's finaliser) of one uint64."""
     z = (z ^ (z >> _S30)) * _SPLIT1
     z = (z ^ (z >> _S27)) * _SPLIT2
     return z ^ (z >> _S31)
@@ -23,7 +23,7 @@ def _mix64(z):
 
 @jit(inline=True)
 def _permuted_digits(index, bits, seed, permutations, low, below):
-    """The digits of `samplers._zsobol.permute_digits` of one index of ``bits``
+    """The digits of `samplers.families.zsobol.permute_digits` of one index of ``bits``
     significant bits at the base-4 levels whose shift is >= ``below`` (``low`` False)
     or < ``below`` (``low`` True), and the last base-2 digit of an odd ``bits`` with
     the low ones; the two ORed are the permuted index."""

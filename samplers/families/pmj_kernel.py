@@ -1,26 +1,26 @@
-"""Compiled pmj02 pattern (`samplers._pmj`): a render's words as 53-bit draws, then the
+"""Compiled pmj02 pattern (`samplers.families.pmj`): a render's words as 53-bit draws, then the
 stochastic construction, number for number as the family's numpy pattern
-(`samplers._pmj._pmj02_pattern`) makes it."""
+(`samplers.families.pmj._pmj02_pattern`) makes it."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._base import ONE_MINUS
-from ._pattern import pattern
-from ._words import pixel_words
+from ..kernels._base import ONE_MINUS
+from ..kernels._pattern import pattern
+from ..kernels._words import pixel_words
 
-_BITS = 53                              # samplers._pmj._BITS
+_BITS = 53                              # samplers.families.pmj._BITS
 _FULL = np.uint64(2**_BITS - 1)
 _SCALE = 1.0 / 2.0**_BITS
 
 
 @pattern
 def pmj02_pattern(pixels, first, count, spp, dim, purpose, key0, key1, ints, floats, out):
-    """`samplers._pmj._pmj02_pattern`, number for number: point j's draws ``w0 << 21 |
+    """`samplers.families.pmj._pmj02_pattern`, number for number: point j's draws ``w0 << 21 |
     w1 >> 11`` and ``w2 << 21 | w3 >> 11`` of the counter (j, pixel, purpose, 0), then
     each doubling's new point i in the empty sibling stratum of point i ^ ints[d, level]
-    (`samplers.pmj02_from_draws`), ints the XOR offsets (2, 32)."""
+    (`samplers.families.pmj.pmj02_from_draws`), ints the XOR offsets (2, 32)."""
     words = np.empty((4, spp), dtype=np.uint64)
     # one row a dimension: the doubling's partner reads and new writes stay in one row
     points = np.empty((2, spp), dtype=np.uint64)

@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 
-from ._factor import balanced_factors
-from ._permutations import (compiled_decode, permutation_draws, permutations_from_draws,
+from .._factor import balanced_factors
+from .._permutations import (compiled_decode, permutation_draws, permutations_from_draws,
                             shuffled_ranges)
-from ._pattern import StreamPattern
-from ._source import CompiledForm
-from ._streams import fisher_yates, stream_uniforms, stream_words, word_uniforms
-from ._validate import ONE_MINUS, as_generator, check_batch, check_dim_allowed, check_int, finish
+from .._pattern import StreamPattern
+from .._source import CompiledForm
+from .._streams import fisher_yates, stream_uniforms, stream_words, word_uniforms
+from .._validate import ONE_MINUS, as_generator, check_batch, check_dim_allowed, check_int, finish
 
 
 def uniform(n, dim=2, *, rng=None, batch=None):
@@ -147,11 +147,11 @@ def _jittered_tables(n, dim):
 
 UNIFORM_FORM = CompiledForm(
     _uniform_draws, lambda draws, n, dim: np.minimum(draws, ONE_MINUS), permuted=False,
-    pattern=StreamPattern("samplers.kernels._stratified:uniform_pattern", _uniform_pattern))
+    pattern=StreamPattern("samplers.families.stratified_kernel:uniform_pattern", _uniform_pattern))
 JITTERED_FORM = CompiledForm(
     _uniform_draws,
     lambda draws, n, dim: np.minimum(_product_grid(draws.copy(), balanced_factors(n, dim)), ONE_MINUS),
-    pattern=StreamPattern("samplers.kernels._stratified:jittered_pattern", _jittered_pattern,
+    pattern=StreamPattern("samplers.families.stratified_kernel:jittered_pattern", _jittered_pattern,
                           _jittered_tables))
 
 
@@ -342,12 +342,12 @@ def _multijitter_tables(n, dim):
 
 
 NROOKS_FORM = CompiledForm(_nrooks_draws, _nrooks_build,
-                           pattern=StreamPattern("samplers.kernels._stratified:nrooks_pattern",
+                           pattern=StreamPattern("samplers.families.stratified_kernel:nrooks_pattern",
                                                  _nrooks_pattern))
 
 
 def _multijitter_compiled(draws, n, dim):
-    from .kernels import multijitter_points
+    from ..kernels import multijitter_points
 
     codes_pi, codes_sigma, jitter = draws
     m, q = balanced_factors(n, 2)
@@ -356,5 +356,5 @@ def _multijitter_compiled(draws, n, dim):
 
 MULTIJITTER_FORM = CompiledForm(
     _multijitter_draws, _multijitter_compiled,
-    pattern=StreamPattern("samplers.kernels._stratified:multijitter_pattern", _multijitter_pattern,
+    pattern=StreamPattern("samplers.families.stratified_kernel:multijitter_pattern", _multijitter_pattern,
                           _multijitter_tables))

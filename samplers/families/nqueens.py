@@ -8,10 +8,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ._pattern import StreamPattern
-from ._source import CompiledForm
-from ._streams import bounded, stream_words, word_uniforms
-from ._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
+from .._pattern import StreamPattern
+from .._source import CompiledForm
+from .._streams import bounded, stream_words, word_uniforms
+from .._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
 
 # Fixed seed of the base search: the base for each n is the same in every process.
 _SEARCH_SEED = 20260101
@@ -87,7 +87,7 @@ def _search(n: int) -> np.ndarray:
 # The search's results for the counts lectures and renderers use most (powers of two
 # and squares from 32 on, where it takes 0.3-3 s), stored once: the same permutations
 # `_search` returns (tests/test_permutations.py recomputes some), loaded in microseconds.
-BASE_TABLE = Path(__file__).with_name("data") / "nqueens_bases.npz"
+BASE_TABLE = Path(__file__).parent.with_name("data") / "nqueens_bases.npz"
 TABLE_COUNTS = tuple(sorted({2 ** k for k in range(5, 13)}
                             | {s * s for s in range(6, 33) if math.gcd(s * s, 6) != 1}))
 
@@ -264,5 +264,5 @@ def _nqueens_tables(n, dim):
 
 NQUEENS_FORM = CompiledForm(
     _nqueens_draws, _nqueens_build,
-    pattern=StreamPattern("samplers.kernels._nqueens:nqueens_pattern", _nqueens_pattern,
+    pattern=StreamPattern("samplers.families.nqueens_kernel:nqueens_pattern", _nqueens_pattern,
                           _nqueens_tables))

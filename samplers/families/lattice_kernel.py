@@ -1,17 +1,17 @@
-"""Compiled per-pixel pattern of the shifted tables (`samplers._lattice`: lattice,
+"""Compiled per-pixel pattern of the shifted tables (`samplers.families.lattice`: lattice,
 kronecker): the sampler's unshifted points moved mod 1 by a shift from a render's
-words, number for number as `samplers._lattice._shifted_pattern` makes them with
+words, number for number as `samplers.families.lattice._shifted_pattern` makes them with
 `shifted_points`."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._base import ONE_MINUS, philox4x32_words
-from ._pattern import pattern
+from ..kernels._base import ONE_MINUS, philox4x32_words
+from ..kernels._pattern import pattern
 
 _ZERO = np.uint64(0)
-_FIXED = np.uint64((1 << 53) - 1)          # samplers._lattice: 53-bit fixed point
+_FIXED = np.uint64((1 << 53) - 1)          # samplers.families.lattice: 53-bit fixed point
 _FIXED_SCALE = 2.0 ** -53
 
 

@@ -1,14 +1,14 @@
-"""Compiled per-pixel patterns of scrambled Sobol and Halton (`samplers._qmc`): their
-scrambles from a render's words, number for number as `samplers._qmc._sobol_pattern`
+"""Compiled per-pixel patterns of scrambled Sobol and Halton (`samplers.families.qmc`): their
+scrambles from a render's words, number for number as `samplers.families.qmc._sobol_pattern`
 (`sobol_from_draws`) and `_halton_pattern` (`_halton_build`) make them."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._base import ONE_MINUS
-from ._pattern import pattern
-from ._words import pixel_words, shuffle_words, word_uniform
+from ..kernels._base import ONE_MINUS
+from ..kernels._pattern import pattern
+from ..kernels._words import pixel_words, shuffle_words, word_uniform
 
 _ONE = np.uint64(1)
 _BIT31 = np.uint64(31)

@@ -12,11 +12,11 @@ from functools import lru_cache
 
 import numpy as np
 
-from ._owen import reverse_bits
-from ._pattern import NO_TABLES, StreamPattern
-from ._source import CompiledForm
-from ._streams import stream_words
-from ._validate import as_generator, check_batch, check_int, finish
+from .owen import reverse_bits
+from .._pattern import NO_TABLES, StreamPattern
+from .._source import CompiledForm
+from .._streams import stream_words
+from .._validate import as_generator, check_batch, check_int, finish
 
 #: the first 32 components of the embedded lattice sequence's generating vector of
 #: Cools, Kuo and Nuyens (2006), "exod2_base2_m20_CKN" in Nuyens' Magic Point Shop:
@@ -280,9 +280,9 @@ def _tables(table_of, name):
 
 LATTICE_FORM = CompiledForm(
     _draws("lattice"), _build(lattice_table),
-    pattern=StreamPattern("samplers.kernels._lattice:shifted_pattern", _shifted_pattern,
+    pattern=StreamPattern("samplers.families.lattice_kernel:shifted_pattern", _shifted_pattern,
                           _tables(lattice_table, "lattice")))
 KRONECKER_FORM = CompiledForm(
     _draws("kronecker"), _build(kronecker_table),
-    pattern=StreamPattern("samplers.kernels._lattice:shifted_pattern", _shifted_pattern,
+    pattern=StreamPattern("samplers.families.lattice_kernel:shifted_pattern", _shifted_pattern,
                           _tables(kronecker_table, "kronecker")))

@@ -1,13 +1,13 @@
-"""Compiled per-pixel pattern of Owen-scrambled Sobol (`samplers._owen`): the fixed
+"""Compiled per-pixel pattern of Owen-scrambled Sobol (`samplers.families.owen`): the fixed
 Sobol digits scrambled by seeds from a render's words, number for number as
-`samplers._owen._owen_pattern` makes them with `_owen_build`."""
+`samplers.families.owen._owen_pattern` makes them with `_owen_build`."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._base import owen_coordinate, philox4x32_words
-from ._pattern import pattern
+from ..kernels._base import owen_coordinate, philox4x32_words
+from ..kernels._pattern import pattern
 
 _ZERO = np.uint64(0)
 

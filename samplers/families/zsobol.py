@@ -8,10 +8,10 @@ import itertools
 
 import numpy as np
 
-from ._owen import reverse_bits, scramble_reversed
-from ._qmc import _sobol_direction_numbers
-from ._source import CompiledForm
-from ._validate import as_generator, check_batch, check_int, check_pixels
+from .owen import reverse_bits, scramble_reversed
+from .qmc import _sobol_direction_numbers
+from .._source import CompiledForm
+from .._validate import as_generator, check_batch, check_int, check_pixels
 
 _U64 = np.uint64
 # the 24 permutations of a base-4 digit
@@ -315,13 +315,13 @@ def _z_order_points(n, dim, count, pixels, resolution, seeds, *, joint, name, pe
 
 def _z_order_form(joint, name):
     """The compiled form: the image's seeds drawn as the sampler draws them, and the
-    patterns built per sample by `samplers.kernels.zsobol_points` (no table of
+    patterns built per sample by `samplers.families.screen_kernel.zsobol_points` (no table of
     distinct digit sets: a compiled hash per level is cheaper than the lookup)."""
     def draw(gen, count, n, dim):
         return _z_order_seeds(gen, dim, joint)
 
     def build(seeds, n, dim, count, pixels=None, resolution=None):
-        from .kernels import zsobol_points
+        from .screen_kernel import zsobol_points
 
         pixels, side_bits, log2n, bits = _z_order_layout(n, count, pixels, resolution, name)
         morton = _morton(pixels[:, 0].astype(_U64), pixels[:, 1].astype(_U64), side_bits)

@@ -24,8 +24,8 @@ import math
 
 import numpy as np
 
-from ._validate import ONE_MINUS
-from .kernels import jit
+from .._validate import ONE_MINUS
+from ..kernels import jit
 
 _U = np.uint64
 _GOLDEN, _MIX1, _MIX2 = _U(0x9E3779B97F4A7C15), _U(0xBF58476D1CE4E5B9), _U(0x94D049BB133111EB)
@@ -311,7 +311,7 @@ def _stable_order(keys, items):
 
 @jit
 def thin(points, n, radius, gridded):
-    """The n points `samplers._poisson.thin_reference` keeps of ``points``: in rounds,
+    """The n points `samplers.families.poisson.thin_reference` keeps of ``points``: in rounds,
     the closest pairs first, one point of two mutual nearest neighbours per round. The
     nearest neighbour is looked for within 2r in the grid, then among all points."""
     dim = points.shape[1]

@@ -1,6 +1,6 @@
-"""Compiled per-pixel patterns of the orthogonal arrays (`samplers._oa`): Bose's array
+"""Compiled per-pixel patterns of the orthogonal arrays (`samplers.families.oa`): Bose's array
 with its level and fine-offset permutations and jitter from a render's words, number
-for number as `samplers._oa._stream_points` builds them with `oa_from_permutations`."""
+for number as `samplers.families.oa._stream_points` builds them with `oa_from_permutations`."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import math
 
 import numpy as np
 
-from ._base import ONE_MINUS, jit
-from ._pattern import pattern
-from ._words import bounded_word, pixel_words, shuffle_words, word_uniform
+from ..kernels._base import ONE_MINUS, jit
+from ..kernels._pattern import pattern
+from ..kernels._words import bounded_word, pixel_words, shuffle_words, word_uniform
 
 
 @jit(inline=True)
@@ -28,7 +28,7 @@ def _levels(spp):
 def _oa_pixels(pixels, first, count, spp, dim, purpose, key0, key1, runs, out, multi):
     """The patterns of pixels[first:first + count] into out, the multi-jittered
     variant where ``multi``; ``runs`` (n, 2 dim) is the Bose array beside each run's
-    rank in its coarse stratum (`samplers._oa._oa_tables`)."""
+    rank in its coarse stratum (`samplers.families.oa._oa_tables`)."""
     s = _levels(spp)
     half = runs.shape[1] // 2
     words = np.empty((4, spp), dtype=np.uint64)

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._factor import balanced_factors
-from ._pattern import StreamPattern
-from ._source import CompiledForm
-from ._streams import bounded, stream_words
-from ._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
+from .._factor import balanced_factors
+from .._pattern import StreamPattern
+from .._source import CompiledForm
+from .._streams import bounded, stream_words
+from .._validate import as_generator, check_batch, check_dim_allowed, check_int, finish
 
 _U32 = np.uint32
 
@@ -204,5 +204,5 @@ def _cmj_tables(n, dim):
 
 
 CMJ_FORM = CompiledForm(_cmj_draws, _cmj_build,
-                        pattern=StreamPattern("samplers.kernels._cmj:cmj_pattern", _cmj_pattern,
+                        pattern=StreamPattern("samplers.families.cmj_kernel:cmj_pattern", _cmj_pattern,
                                               _cmj_tables))

@@ -1,23 +1,23 @@
-"""Compiled N-queens pattern (`samplers._nqueens`): the base permutation shifted,
+"""Compiled N-queens pattern (`samplers.families.nqueens`): the base permutation shifted,
 flipped and jittered by a render's words, number for number as the family's numpy
-pattern (`samplers._nqueens._nqueens_pattern`) makes it."""
+pattern (`samplers.families.nqueens._nqueens_pattern`) makes it."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from ._base import ONE_MINUS, philox4x32_words
-from ._pattern import pattern
-from ._words import bounded_word, pixel_words, word_uniform
+from ..kernels._base import ONE_MINUS, philox4x32_words
+from ..kernels._pattern import pattern
+from ..kernels._words import bounded_word, pixel_words, word_uniform
 
-# samplers._nqueens.TRANSFORM_EXTRA, written here: numba freezes a global into the code
-# it caches under this file's stamp, which a change in samplers/_nqueens.py would not renew
+# samplers.families.nqueens.TRANSFORM_EXTRA, written here: numba freezes a global into the code
+# it caches under this file's stamp, which a change in samplers/families/nqueens.py would not renew
 TRANSFORM_EXTRA = np.uint64(1)
 
 
 @pattern
 def nqueens_pattern(pixels, first, count, spp, dim, purpose, key0, key1, ints, floats, out):
-    """`samplers._nqueens._nqueens_pattern`, number for number: queen j of the base
+    """`samplers.families.nqueens._nqueens_pattern`, number for number: queen j of the base
     permutation ints[0] in row (j + s) mod n and column (base[j] + t) mod n, the shift
     (s, t) and the three flips from the counter (0, pixel, purpose, TRANSFORM_EXTRA),
     then jittered in its cell by words 0 and 1 of the counter (j, pixel, purpose, 0)."""
