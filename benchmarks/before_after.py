@@ -3,9 +3,10 @@
 Each tree runs in its own process (its packages first on sys.path), the speed rounds
 alternating which tree goes first, so that both see the same machine:
 
-- errors: `analysis.table.error_table` on rect-defocus and checker-tilted, uniform,
-  jittered, multijitter and sobol-owen (or ``--error-samplers``) at 4 and 16 spp, 48
-  trials, seed 0; the table
+- errors: `analysis.table.error_table` on rect-defocus and checker-tilted (or
+  ``--error-scenes``), uniform, jittered, multijitter and sobol-owen (or
+  ``--error-samplers``, name:strategy) at 4 and 16 spp (``--error-spp``), 48 trials
+  (``--trials``), seed 0; the table
   gives each RMSE with its standard error and their difference in standard errors;
 - speed: 256 x 256 renders of the peer scenes (compiled engine, default workers),
   uniform, jittered, nrooks and multijitter (or ``--samplers``; screen samplers with
@@ -32,10 +33,17 @@ import json, sys
 sys.path.insert(0, sys.argv[1])
 from analysis.table import error_table
 out = {}
-for scene in ["rect-defocus", "checker-tilted"]:
-    r = error_table(scene, sys.argv[3].split(","), [4, 16], 48,
-                    seed=0, progress=False)
-    out[scene] = [(row["sampler"], row["spp"], row["rmse"], row["rmse_se"]) for row in r["rows"]]
+for scene in sys.argv[4].split(","):
+    if scene in ("checker-horizon", "rect-lens"):
+        scene = sys.argv[2] + f"/benchmarks/peer_scenes/{scene}.toml"
+    for spec in sys.argv[3].split(","):
+        sampler, _, strategy = spec.partition(":")
+        r = error_table(scene, [sampler], [int(v) for v in sys.argv[5].split(",")],
+                        int(sys.argv[6]), strategies=[strategy or "shuffled"], seed=0,
+                        progress=False)
+        out.setdefault(scene.split("/")[-1], []).extend(
+            (f"{row['sampler']}:{row['strategy']}", row["spp"], row["rmse"], row["rmse_se"])
+            for row in r["rows"])
 print(json.dumps(out))
 '''
 
@@ -78,14 +86,19 @@ def main(argv=None):
                         help="samplers of the speed rounds, name or name:strategy (screen samplers render joint)")
     parser.add_argument("--skip-errors", action="store_true", help="only the speed rounds")
     parser.add_argument("--error-samplers", default="uniform,jittered,multijitter,sobol-owen",
-                        help="samplers of the error tables")
+                        help="samplers of the error tables, name or name:strategy")
+    parser.add_argument("--error-scenes", default="rect-defocus,checker-tilted",
+                        help="scenes of the error tables (checker-horizon, rect-lens: the peer scenes)")
+    parser.add_argument("--error-spp", default="4,16", help="sample counts of the error tables")
+    parser.add_argument("--trials", type=int, default=48, help="trials of the error tables")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(ROOT / "benchmarks"))
     from peers import cpu_name
 
     print(f"# before {args.before} against after {args.after}, {cpu_name()}\n")
     before, after = ({}, {}) if args.skip_errors else (
-        run_in(args.before, ERRORS, args.error_samplers), run_in(args.after, ERRORS, args.error_samplers))
+        run_in(tree, ERRORS, args.error_samplers, args.error_scenes, args.error_spp, str(args.trials))
+        for tree in (args.before, args.after))
     if before:
         print("| scene | sampler | spp | RMSE before | RMSE after | difference / SE |")
         print("|---|---|---|---|---|---|")
