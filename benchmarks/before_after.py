@@ -8,7 +8,8 @@ alternating which tree goes first, so that both see the same machine:
   ``--error-samplers``, name:strategy) at 4 and 16 spp (``--error-spp``), 48 trials
   (``--trials``), seed 0; the table
   gives each RMSE with its standard error and their difference in standard errors;
-- speed: 256 x 256 renders of the peer scenes (compiled engine, default workers),
+- speed: 256 x 256 renders of the peer scenes (compiled engine, default workers; or
+  ``--engine numpy``, a 64 x 64 window of them),
   uniform, jittered, nrooks and multijitter (or ``--samplers``; screen samplers with
   strategy joint) at 16 and 256 spp; best of 3 renders per round, 3 rounds, best over
   the rounds.
@@ -60,13 +61,18 @@ for scene in ["checker-horizon", "rect-lens"]:
         strategy = strategy or ("joint" if sampler in ("zsobol", "zsobol-joint", "dithered")
                                 else "shuffled")
         for spp in (16, 256):
-            raytrace.render(path, sampler, spp, rng=0, engine="numba", strategy=strategy)
+            # the numpy engine on a 64 x 64 window (it is ~20x slower a ray)
+            region = None if sys.argv[4] == "numba" else (96, 96, 160, 160)
+            pixels = 256 * 256 if region is None else 64 * 64
+            raytrace.render(path, sampler, spp, rng=0, engine=sys.argv[4], strategy=strategy,
+                            region=region)
             best = 1e9
             for r in range(3):
                 t = time.perf_counter()
-                raytrace.render(path, sampler, spp, rng=r + 1, engine="numba", strategy=strategy)
+                raytrace.render(path, sampler, spp, rng=r + 1, engine=sys.argv[4], strategy=strategy,
+                                region=region)
                 best = min(best, time.perf_counter() - t)
-            out[f"{scene}|{spec}|{spp}"] = 256 * 256 * spp / best / 1e6
+            out[f"{scene}|{spec}|{spp}"] = pixels * spp / best / 1e6
 print(json.dumps(out))
 '''
 
@@ -85,6 +91,8 @@ def main(argv=None):
     parser.add_argument("--samplers", default="uniform,jittered,nrooks,multijitter",
                         help="samplers of the speed rounds, name or name:strategy (screen samplers render joint)")
     parser.add_argument("--skip-errors", action="store_true", help="only the speed rounds")
+    parser.add_argument("--engine", default="numba", choices=("numba", "numpy"),
+                        help="engine of the speed rounds (numpy: a 64 x 64 window)")
     parser.add_argument("--error-samplers", default="uniform,jittered,multijitter,sobol-owen",
                         help="samplers of the error tables, name or name:strategy")
     parser.add_argument("--error-scenes", default="rect-defocus,checker-tilted",
@@ -110,7 +118,7 @@ def main(argv=None):
     for round_ in range(args.rounds):
         order = [("before", args.before), ("after", args.after)]
         for which, tree in order if round_ % 2 == 0 else order[::-1]:
-            speeds[which].append(run_in(tree, SPEED, args.samplers))
+            speeds[which].append(run_in(tree, SPEED, args.samplers, args.engine))
     if not args.rounds:
         return
     print("\n| scene | sampler | spp | before (M rays/s) | after (M rays/s) | after / before |")
