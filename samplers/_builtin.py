@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from .families.bluenoise import DITHERED_FORM, dithered
 from .families.cmj import CMJ_FORM, cmj
+from .families.faure import FAURE_FORM, faure
 from .families.lattice import KRONECKER_FORM, LATTICE_FORM, fibonacci_index, kronecker, lattice
 from .families.nqueens import NQUEENS_FORM, nqueens
 from .families.oa import OA_FORM, OA_JITTERED_FORM, oa, oa_accepts, oa_jittered
@@ -23,6 +24,10 @@ from .families.stratified import (JITTERED_FORM, MULTIJITTER_FORM, NROOKS_FORM, 
                           multijitter, nrooks, uniform)
 from .families.zsobol import (ZSOBOL_FORM, ZSOBOL_JOINT_FORM, ZSOBOL_PLAIN_FORM, zsobol, zsobol_accepts,
                       zsobol_joint, zsobol_plain)
+
+#: the built-in samplers' functions, public as ``samplers.<function>`` (`samplers`
+#: imports them from here: a new built-in is its family module and its lines here)
+__all__ = ["cmj", "dithered", "faure", "grid4d", "halton", "jittered", "kronecker", "lattice", "multijitter", "nqueens", "nrooks", "oa", "oa_jittered", "pmj02", "poisson", "sobol", "sobol_owen", "uniform", "zsobol", "zsobol_joint", "zsobol_plain"]
 
 _NET = {"latin": "power-of-two", "t_value": 0, "progressive": True, "rmse_class": "net"}
 _JITTERED = {"rmse_class": "stratified", "grid": "balanced"}
@@ -66,6 +71,10 @@ register("pmj02", pmj02, summary="progressive multi-jittered (0,2): every 2^k pr
 register("halton", halton, summary="scrambled Halton (random digit permutations, scipy)",
          reference="Halton 1960; Owen 2017", compiled=HALTON_FORM,
          claims={"rmse_class": "stratified"})
+register("faure", faure, summary="scrambled Faure (0, s)-sequence in the smallest prime base "
+         ">= dim (linear matrix scramble + digital shift); in 2D base 2, Sobol's first two",
+         reference="Faure 1982; Matousek 1998",
+         compiled=FAURE_FORM, claims={"rmse_class": "stratified"})
 register("oa", oa, summary="orthogonal array (Bose, strength 2): every 2D projection s x s "
          "jittered, every 1D projection N-rooks; n = s^2, s a prime power",
          reference="Jarosz, Enayet, Kensler, Kilpatrick, Christensen 2019; Bose 1939",

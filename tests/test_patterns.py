@@ -154,6 +154,18 @@ def test_a_plugins_pattern_that_writes_outside_the_unit_square_is_refused_by_nam
         samplers.check_pattern("bad-grid-test", 4, 2, pixels=(0, 5))
 
 
+def test_only_plugin_patterns_are_checked_in_the_kernel(shifted_grid):
+    # the check costs ~5 % of a uniform render; samplab's own patterns are tested here
+    from raytrace.engine.kernel import kernel_groups
+
+    for name in PATTERNED:
+        plan = stream_plan(samplers.info(name), "shuffled", (2, 2), 16)
+        if plan is not None:
+            assert not kernel_groups(plan)[0][:, 3].any(), name
+    plan = stream_plan(samplers.info(shifted_grid), "shuffled", (2, 2), 16)
+    assert kernel_groups(plan)[0][:, 3].all()
+
+
 def test_a_pattern_not_compiled_for_the_signature_is_refused():
     def not_compiled(*args):
         return None

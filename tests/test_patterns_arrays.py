@@ -22,7 +22,7 @@ from raytrace.engine.plan import Plan, stream_plan
 from raytrace.samples import sample_groups
 from samplers import nested_uniform_scramble, philox4x32
 
-ARRAYS = ["oa", "oa-jittered", "sobol", "halton", "lattice", "kronecker", "sobol-owen"]
+ARRAYS = ["oa", "oa-jittered", "sobol", "halton", "lattice", "kronecker", "sobol-owen", "faure"]
 # counts every sampler takes, and the squares of prime powers an orthogonal array takes
 ANY_COUNT = [1, 2, 3, 7, 13, 16, 25, 64, 89, 100, 256]
 OA_COUNTS = [1, 4, 9, 16, 25, 49, 64]
@@ -223,7 +223,7 @@ def test_a_sobol_owen_pattern_is_the_owen_scramble_of_the_fixed_digits():
 
 # renders: the counts each sampler takes (oa's 25 has s + 1 = 6 columns, for 5 jointly)
 SPP = {"oa": 25, "oa-jittered": 16, "sobol": 16, "halton": 12, "lattice": 13, "kronecker": 10,
-       "sobol-owen": 16}
+       "sobol-owen": 16, "faure": 16}
 
 
 def scene_of(name):

@@ -224,7 +224,7 @@ def kernel_groups(plan):
         if getattr(compiled, "signatures", None) is None or PATTERN_SIGNATURE.args not in compiled.signatures:
             raise TypeError(f"the compiled pattern {compiled!r} was not compiled for the pattern "
                             f"signature: decorate it with samplers.kernels.pattern")
-        own = (compiled.py_func.__module__ or "").startswith("samplers.kernels.")
+        own = (compiled.py_func.__module__ or "").startswith(("samplers.kernels.", "samplers.families."))
         direct = group.order == 0 and group.rows == tuple(range(group.rows[0], group.rows[0] + group.dim))
         layout[g, :5] = group.dim, group.purpose, group.order, not own, direct
         layout[g, 5:5 + group.dim] = group.rows
