@@ -20,6 +20,9 @@ References
 
 from __future__ import annotations
 
+import math
+import sys
+
 import numpy as np
 
 #: the round multipliers and the key increments (Weyl sequence) of Philox4x32
@@ -31,7 +34,8 @@ WORD_SCALE = 2.0 ** -32
 
 _MASK = np.uint64(0xFFFFFFFF)
 _SHIFT = np.uint64(32)
-# counters a block of the numpy rounds holds (six 64 KB arrays: in L2)
+# counters a block of the numpy rounds holds: four 64 KB products and two 32 KB words,
+# in L2 (twice as many ran at 0.9x the time here, four times at 2x: past L2)
 _BLOCK = 8192
 
 
@@ -53,52 +57,72 @@ def philox4x32(c0, c1, c2, c3, k0, k1):
     >>> [hex(int(w)) for w in philox4x32(0, 0, 0, 0, 0, 0)]    # Random123's first KAT
     ['0x6627e8d5', '0xe169c58d', '0xbc57ac4c', '0x9b00dbd8']
     """
-    words = [np.asarray(w, dtype=np.uint64) for w in (c0, c1, c2, c3, k0, k1)]
+    return tuple(_philox_stacked(c0, c1, c2, c3, k0, k1))
+
+
+def _philox_stacked(*words):
+    """`philox4x32`'s four words as one (4, *shape) uint64 array."""
+    words = [np.asarray(w, dtype=np.uint64) for w in words]
     for w in words:
         if np.any(w > _MASK):
             raise ValueError("philox4x32 takes 32-bit words (values in [0, 2**32))")
-    scalar_key = words[4].ndim == 0 and words[5].ndim == 0
-    arrays = np.broadcast_arrays(*(words[:4] if scalar_key else words))
-    counters = [np.array(w) for w in arrays[:4]]
-    keys = words[4:] if scalar_key else [np.array(w) for w in arrays[4:]]
-    if counters[0].size <= _BLOCK:
-        return _rounds(*counters, *keys)
-    # in blocks that stay in cache: the rounds are ~100 passes over their arrays, which
-    # from main memory ran at 40 % of the speed (167 against 67 ns a call, 2^20 calls)
-    out = [np.empty(counters[0].shape, dtype=np.uint64) for _ in range(4)]
-    flat_in = [c.reshape(-1) for c in counters]
-    flat_keys = keys if scalar_key else [k.reshape(-1) for k in keys]
-    flat_out = [o.reshape(-1) for o in out]
-    for start in range(0, counters[0].size, _BLOCK):
-        part = slice(start, start + _BLOCK)
-        block_keys = flat_keys if scalar_key else [k[part] for k in flat_keys]
-        done = _rounds(*(c[part].copy() for c in flat_in), *block_keys)
-        for o, d in zip(flat_out, done):
-            o[part] = d
-    return tuple(out)
+    shape = np.broadcast_shapes(*(w.shape for w in words))
+    size = math.prod(shape)
+    # each word a scalar or its broadcast as flat uint32 (half the bytes the rounds move)
+    flat = [int(w) if w.ndim == 0 else np.broadcast_to(w, shape).astype(np.uint32).reshape(-1)
+            for w in words]
+    out = np.empty((4, size), dtype=np.uint64)
+    # one scratch for every block (fresh large arrays a block cost page faults: 0.5-1 ms
+    # a call of 65,536 counters after other work)
+    scratch = (np.empty((4, min(size, _BLOCK)), dtype=np.uint64),
+               np.empty((2, min(size, _BLOCK)), dtype=np.uint32))
+    # in blocks that stay in cache: the rounds are 60 passes over their arrays (from main
+    # memory they ran at 40 % of the speed)
+    for start in range(0, size, _BLOCK):
+        part = slice(start, min(start + _BLOCK, size))
+        block = [w if isinstance(w, int) else w[part] for w in flat]
+        for row, word in zip(out[:, part], _rounds(part.stop - part.start, *block, scratch)):
+            row[...] = word
+    return out.reshape((4,) + shape)
 
 
-def _rounds(c0, c1, c2, c3, k0, k1):
-    """The ten rounds on equal-shaped uint64 arrays, c0 .. c3 overwritten."""
+def _rounds(n, c0, c1, c2, c3, k0, k1, scratch):
+    """The ten rounds on ``n`` counters, each word an int or a uint32 array of n;
+    ``scratch`` a (4, >= n) uint64 and a (2, >= n) uint32 array.
+
+    The state is uint32; each round's two 32 x 32-bit products are uint64 (exact), and
+    their high and low halves are read through uint32 views of them (little-endian:
+    [low, high]), so no pass shifts or masks. The products alternate between two pairs
+    of buffers, so the low halves (the next c1 and c3) stay valid for a round."""
     m0, m1 = np.uint64(PHILOX_M0), np.uint64(PHILOX_M1)
-    p0, p1 = np.empty_like(c0), np.empty_like(c0)
+    products = scratch[0][:, :n]
+    halves = scratch[0].view(np.uint32).reshape(4, -1, 2)[:, :n]
+    low, high = (0, 1) if sys.byteorder == "little" else (1, 0)
+    # the new c0 and c2 overwrite the old, which the products have consumed
+    x0, x2 = scratch[1][0, :n], scratch[1][1, :n]
     for round_ in range(PHILOX_ROUNDS):
         if round_:                       # the key schedule: a Weyl sequence mod 2^32
-            k0 = (k0 + np.uint64(PHILOX_W0)) & _MASK
-            k1 = (k1 + np.uint64(PHILOX_W1)) & _MASK
-        np.multiply(c0, m0, out=p0)      # < 2^64: a 32 x 32-bit product, exact in uint64
-        np.multiply(c2, m1, out=p1)
-        # (c0, c1, c2, c3) <- (hi(p1) ^ c1 ^ k0, lo(p1), hi(p0) ^ c3 ^ k1, lo(p0)),
-        # in place: c0 and c2 are free once the products are taken
-        np.right_shift(p1, _SHIFT, out=c0)
-        c0 ^= c1
-        c0 ^= k0
-        np.right_shift(p0, _SHIFT, out=c2)
-        c2 ^= c3
-        c2 ^= k1
-        np.bitwise_and(p1, _MASK, out=c1)
-        np.bitwise_and(p0, _MASK, out=c3)
+            k0 = _weyl(k0, PHILOX_W0)
+            k1 = _weyl(k1, PHILOX_W1)
+        a, b = (0, 1) if round_ % 2 == 0 else (2, 3)
+        np.multiply(c0, m0, out=products[a])
+        np.multiply(c2, m1, out=products[b])
+        # (c0, c1, c2, c3) <- (hi(p1) ^ c1 ^ k0, lo(p1), hi(p0) ^ c3 ^ k1, lo(p0))
+        np.bitwise_xor(halves[b, :, high], c1, out=x0)
+        np.bitwise_xor(x0, _word(k0), out=x0)
+        np.bitwise_xor(halves[a, :, high], c3, out=x2)
+        np.bitwise_xor(x2, _word(k1), out=x2)
+        c0, c1, c2, c3 = x0, halves[b, :, low], x2, halves[a, :, low]
     return c0, c1, c2, c3
+
+
+def _word(k):
+    return np.uint32(k) if isinstance(k, int) else k
+
+
+def _weyl(k, step):
+    """k + step mod 2^32, for an int or a uint32 array."""
+    return (k + step) & 0xFFFFFFFF if isinstance(k, int) else k + np.uint32(step)
 
 
 def key_words(seed):
@@ -128,7 +152,7 @@ def stream_words(key, pixels, count, purpose, extra=0):
     k0, k1 = key_words(key)
     samples = np.arange(count, dtype=np.uint64)[None, :]
     where = np.asarray(pixels, dtype=np.uint64)[:, None]
-    return np.stack(philox4x32(samples, where, purpose, extra, k0, k1))
+    return _philox_stacked(samples, where, purpose, extra, k0, k1)
 
 
 def fisher_yates(draws):
@@ -139,21 +163,40 @@ def fisher_yates(draws):
     size = draws.shape[-1]
     flat = draws.reshape(-1, size)
     orders = np.tile(np.arange(size), (len(flat), 1))
-    rows = np.arange(len(flat))
+    # swapped through flat indices: 1.3-1.5x the speed of (rows, j) fancy indexing
+    # (4096 x 16 to 16 x 4096 draws)
+    cells = orders.reshape(-1)
+    starts = np.arange(len(flat)) * size
     for i in range(size - 1, 0, -1):
         j = bounded(flat[:, i], i + 1).astype(np.intp)
-        held = orders[rows, j]
-        orders[rows, j] = orders[:, i]
-        orders[:, i] = held
+        j += starts
+        here = starts + i
+        held = cells[j]
+        cells[j] = cells[here]
+        cells[here] = held
     return orders.reshape(draws.shape)
 
 
 def stream_uniforms(key, pixels, count, dim, purpose):
-    """(P, count, dim) float64 uniforms: coordinate d of sample j is word d % 4 of the
-    counter (j, pixel, purpose, d // 4), as `word_uniforms` maps it (unclipped)."""
+    """(P, count, dim) float64 uniforms, as `word_uniforms` maps words (unclipped). In
+    one or two dimensions a counter holds per = 4 // dim samples: coordinate d of sample
+    j is word (j % per) dim + d of the counter (j // per, pixel, purpose, 0), so no word
+    is left unused; in three or more, coordinate d of sample j is word d % 4 of the
+    counter (j, pixel, purpose, d // 4)."""
+    pixels = np.asarray(pixels)
     out = np.empty((len(pixels), count, dim))
+    if dim <= 2:
+        per = 4 // dim
+        counters = -(-count // per)
+        words = stream_words(key, pixels, counters, purpose)[:per * dim]
+        # [s, d, pixel, c] -> [pixel, c per + s, d]
+        words = words.reshape(per, dim, len(pixels), counters).transpose(2, 3, 0, 1)
+        np.multiply(words.reshape(len(pixels), counters * per, dim)[:, :count], WORD_SCALE,
+                    out=out)
+        return out
     for extra in range((dim + 3) // 4):
         words = stream_words(key, pixels, count, purpose, extra)
         for w in range(min(4, dim - 4 * extra)):
-            out[..., 4 * extra + w] = word_uniforms(words[w])
+            # word_uniforms in one pass (the cast inside the multiply): the same doubles
+            np.multiply(words[w], WORD_SCALE, out=out[..., 4 * extra + w])
     return out

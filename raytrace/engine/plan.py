@@ -144,13 +144,15 @@ def stream_samples(key, pixels, spp, plan, where="a sampler"):
     ``where`` naming the sampler."""
     out = np.empty((len(pixels), spp, len(plan.columns)))
     orders = padding_orders(key, pixels, spp, plan)
-    rows = np.arange(len(pixels))[:, None]
+    starts = (np.arange(len(pixels)) * spp)[:, None]
     for group in plan.groups:
         points = check_points(group.pattern.numpy(key, pixels, spp, group.dim, group.purpose,
                                                   group.tables),
                               (len(pixels), spp, group.dim), f"the numpy pattern of {where} made")
         if group.order:
-            points = points[rows, orders[group.order]]
+            # whole points by flat index: 8x the speed of points[rows, order] (4096 x 16)
+            index = (orders[group.order] + starts).reshape(-1)
+            points = np.take(points.reshape(-1, group.dim), index, axis=0).reshape(points.shape)
         for d, row in enumerate(group.rows):
             out[..., plan.columns.index(row)] = points[..., d]
     return out

@@ -45,13 +45,17 @@ def uniform(n, dim=2, *, rng=None, batch=None):
 
 
 def _product_grid(points: np.ndarray, strata: tuple[int, ...]) -> np.ndarray:
-    """Add each point's cell corner to ``points`` (batch, n, dim), cells in C order."""
-    cells = points.reshape(points.shape[0], *strata, len(strata))
-    for axis, count in enumerate(strata):
-        shape = [1] * (len(strata) + 1)
-        shape[axis + 1] = count
-        cells[..., axis] += np.arange(count, dtype=np.float64).reshape(shape)
-    points /= np.asarray(strata, dtype=np.float64)
+    """Add each point's cell corner to ``points`` (..., n, dim), cells in C order, and
+    divide by the strata: point j in the cell ``np.unravel_index(j, strata)``. Works in
+    place on C-contiguous points (a copy of others) and returns them."""
+    points = np.ascontiguousarray(points)
+    n, dim = points.shape[-2:]
+    corners = np.stack(np.unravel_index(np.arange(n), strata), axis=-1).astype(np.float64)
+    # over rows of n * dim values: numpy's inner loops run that long, not dim long
+    # (4096 x 16 x 2 points: 0.16 against 0.53 ms)
+    rows = points.reshape(-1, n * dim)
+    rows += corners.reshape(-1)
+    rows /= np.tile(np.asarray(strata, dtype=np.float64), n)
     return points
 
 
@@ -121,16 +125,17 @@ def _uniform_draws(gen, count, n, dim):
 
 
 def _uniform_pattern(key, pixels, spp, dim, purpose, tables):
-    """A render's uniform points: coordinate d of sample j is word d % 4 of the counter
-    (j, pixel, purpose, d // 4)."""
-    return np.minimum(stream_uniforms(key, pixels, spp, dim, purpose), ONE_MINUS)
+    """A render's uniform points, laid out on the words by `samplers.stream_uniforms`
+    (4 // dim samples a counter in one or two dimensions)."""
+    return stream_uniforms(key, pixels, spp, dim, purpose)     # each below 1 - 2^-32
 
 
 def _jittered_pattern(key, pixels, spp, dim, purpose, tables):
     """`_uniform_pattern`'s uniforms placed in the cells of the balanced grid, as
     `jittered` places its own."""
-    points = stream_uniforms(key, pixels, spp, dim, purpose)
-    return np.minimum(_product_grid(points, balanced_factors(spp, dim)), ONE_MINUS)
+    points = _product_grid(stream_uniforms(key, pixels, spp, dim, purpose),
+                           balanced_factors(spp, dim))
+    return np.minimum(points, ONE_MINUS, out=points)
 
 
 def _jittered_tables(n, dim):
@@ -311,16 +316,19 @@ def _multijitter_points(pi, sigma, jitter):
 
 
 def _nrooks_pattern(key, pixels, spp, dim, purpose, tables):
-    """A render's N-rooks points: dimension d's counters (j, pixel, purpose, d) give
-    point j's jitter (word 0) and the Fisher-Yates draw at step j of the dimension's
-    permutation (word 1; dimension 0 keeps the intervals in order)."""
+    """A render's N-rooks points: dimensions 2e and 2e + 1 share the counters (j, pixel,
+    purpose, e); dimension d takes word 2 (d % 2) as point j's jitter and word
+    2 (d % 2) + 1 as the Fisher-Yates draw at step j of its permutation (dimension 0
+    keeps the intervals in order)."""
     jitter = np.empty((len(pixels), spp, dim))
     perms = np.empty((len(pixels), dim - 1, spp), dtype=np.intp)
     for d in range(dim):
-        words = stream_words(key, pixels, spp, purpose, d)
-        jitter[..., d] = word_uniforms(words[0])
+        if d % 2 == 0:
+            words = stream_words(key, pixels, spp, purpose, d // 2)
+        w = 2 * (d % 2)
+        jitter[..., d] = word_uniforms(words[w])
         if d:
-            perms[:, d - 1] = fisher_yates(words[1])
+            perms[:, d - 1] = fisher_yates(words[w + 1])
     return _nrooks_build((jitter, perms if dim > 1 else None), spp, dim)
 
 

@@ -11,19 +11,42 @@ from ..kernels._pattern import pattern
 from ..kernels._words import fisher_yates_words, pixel_words, shuffle_words, word_uniform
 
 
+@jit(inline=True)
+def _uniforms(p, purpose, spp, dim, d, key0, key1, words, u, at):
+    """Dimension d's uniforms of a pixel's samples into u[at:at + spp] (each below
+    1 - 2^-32, so below ONE_MINUS unclipped), laid out on the words
+    as `samplers.stream_uniforms` lays them: in one or two dimensions per = 4 // dim
+    samples a counter (c, pixel, purpose, 0), sample c per + s taking word s dim + d;
+    else word d % 4 of sample j's counter (j, pixel, purpose, d // 4). Each layout has
+    its own loop of constant strides, which LLVM vectorises (a stride known only at run
+    time cost uniform renders 10-30 %)."""
+    if dim > 2:
+        if d % 4 == 0:
+            pixel_words(p, purpose, d // 4, spp, key0, key1, words)
+        for j in range(spp):
+            u[at + j] = word_uniform(words[d % 4, j])
+    elif dim == 2:
+        if d == 0:
+            pixel_words(p, purpose, 0, (spp + 1) // 2, key0, key1, words)
+        for c in range(spp // 2):
+            u[at + 2 * c] = word_uniform(words[d, c])
+            u[at + 2 * c + 1] = word_uniform(words[2 + d, c])
+        if spp % 2:
+            u[at + spp - 1] = word_uniform(words[d, spp // 2])
+    else:
+        pixel_words(p, purpose, 0, (spp + 3) // 4, key0, key1, words)
+        for j in range(spp):
+            u[at + j] = word_uniform(words[j % 4, j // 4])
+
+
 @pattern
 def uniform_pattern(pixels, first, count, spp, dim, purpose, key0, key1, ints, floats, out):
-    """Coordinate d of sample j: word d % 4 of the counter (j, pixel, purpose, d // 4)."""
+    """Uniforms as `samplers.stream_uniforms` lays them out (`_uniforms`)."""
     words = np.empty((4, spp), dtype=np.uint64)
     for q in range(count):
         p = np.uint64(pixels[first + q])
-        start = q * spp
-        for extra in range((dim + 3) // 4):
-            pixel_words(p, purpose, extra, spp, key0, key1, words)
-            for w in range(min(4, dim - 4 * extra)):
-                d = 4 * extra + w
-                for j in range(spp):
-                    out[d, start + j] = min(word_uniform(words[w, j]), ONE_MINUS)
+        for d in range(dim):
+            _uniforms(p, purpose, spp, dim, d, key0, key1, words, out[d], q * spp)
 
 
 @pattern
@@ -31,24 +54,23 @@ def jittered_pattern(pixels, first, count, spp, dim, purpose, key0, key1, ints, 
     """`uniform_pattern`'s uniforms, sample j in cell ints[d, 1 + j] of ints[d, 0] along
     dimension d (floats[d, 0]: 1 / cells where that is a power of two, else 0)."""
     words = np.empty((4, spp), dtype=np.uint64)
+    u = np.empty(spp)
     for q in range(count):
         p = np.uint64(pixels[first + q])
         start = q * spp
-        for extra in range((dim + 3) // 4):
-            pixel_words(p, purpose, extra, spp, key0, key1, words)
-            for w in range(min(4, dim - 4 * extra)):
-                d = 4 * extra + w
-                cells, scale = ints[d, 0], floats[d, 0]
-                for j in range(spp):
-                    out[d, start + j] = stratum_coordinate(word_uniform(words[w, j]),
-                                                           ints[d, 1 + j], cells, scale, True)
+        for d in range(dim):
+            _uniforms(p, purpose, spp, dim, d, key0, key1, words, u, 0)
+            cells, scale = ints[d, 0], floats[d, 0]
+            for j in range(spp):
+                out[d, start + j] = stratum_coordinate(u[j], ints[d, 1 + j], cells, scale, True)
 
 
 @pattern
 def nrooks_pattern(pixels, first, count, spp, dim, purpose, key0, key1, ints, floats, out):
-    """Dimension d's words are the counters (j, pixel, purpose, d): word 0 the jitter of
-    point j, word 1 the Fisher-Yates draw at step j of the dimension's permutation of
-    the n intervals (dimension 0 keeps them in order)."""
+    """Dimensions 2e and 2e + 1 share the counters (j, pixel, purpose, e): dimension d
+    takes word 2 (d % 2) as the jitter of point j and word 2 (d % 2) + 1 as the
+    Fisher-Yates draw at step j of its permutation of the n intervals (dimension 0 keeps
+    them in order)."""
     words = np.empty((4, spp), dtype=np.uint64)
     order = np.empty(spp, dtype=np.int64)
     n = float(spp)
@@ -56,14 +78,16 @@ def nrooks_pattern(pixels, first, count, spp, dim, purpose, key0, key1, ints, fl
         p = np.uint64(pixels[first + q])
         start = q * spp
         for d in range(dim):
-            pixel_words(p, purpose, d, spp, key0, key1, words)
+            if d % 2 == 0:
+                pixel_words(p, purpose, d // 2, spp, key0, key1, words)
+            w = 2 * (d % 2)
             if d == 0:
                 for j in range(spp):
                     order[j] = j
             else:
-                fisher_yates_words(order, words[1], 0, spp)
+                fisher_yates_words(order, words[w + 1], 0, spp)
             for j in range(spp):
-                out[d, start + j] = min((word_uniform(words[0, j]) + float(order[j])) / n, ONE_MINUS)
+                out[d, start + j] = min((word_uniform(words[w, j]) + float(order[j])) / n, ONE_MINUS)
 
 
 @jit(inline=True)
