@@ -21,6 +21,7 @@ from ._groups import PAIRINGS, padding_draws, random_orders, stratified_groups
 from ._integers import fair_integers, modulo_counts
 from .families.lattice import (fibonacci_index, generating_vector, kronecker_alpha, kronecker_table,
                                lattice_table)
+from .families.nqueens import nqueens_base
 from .families.oa import bose_array
 from .families.owen import nested_uniform_scramble
 from ._registry import SamplerInfo, get, info, names, register, resolve, unregister
@@ -40,7 +41,7 @@ __all__ = sorted([
     "check_form", "check_int", "check_memory", "check_pattern", "check_points", "concentric_map",
     "disk_map", "fair_integers", "fibonacci_index", "fisher_yates", "generating_vector", "get",
     "info", "key_words", "kronecker_alpha", "kronecker_table", "lattice_table", "modulo_counts",
-    "naive_map", "names", "nested_uniform_scramble", "padding_draws", "philox4x32", "polar_map",
+    "naive_map", "names", "nested_uniform_scramble", "nqueens_base", "padding_draws", "philox4x32", "polar_map",
     "random_orders", "register", "resolve", "stratified_groups", "stream_uniforms", "stream_words",
     "unregister", "void_and_cluster", "word_uniforms", *_samplers,
 ])
