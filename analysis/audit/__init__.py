@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._checks import Points, measure
 from ._claims import CLAIM_KEYS, evaluate_claims
 from ._projections import projections
 from ._randomization import randomization, xor_closed_fraction
@@ -36,65 +37,19 @@ def _as_replicates(points):
 
 def audit_points(points, *, name="points", claims=None, slopes=None):
     """The report card of replicates (R, n, d) (or one pattern (n, d)) as a dict:
-    ``{"sampler", "n", "dim", "replicates", "latin", "t_value", "progressive",
-    "randomization", "replicates_independent", "uniform_p", "in_unit_cube",
-    "projections", "slopes", "grid", "lattice", "claims"}``. ``claims`` (a dict of `CLAIM_KEYS`) are
-    checked against the measurements; None checks none. ``slopes`` are RMSE slopes
-    measured by `audit_sampler` (a point file has none)."""
+    ``{"sampler", "n", "dim", "replicates"}``, then the entries of every check of
+    `_checks.CHECKS` (``"latin", "t_value", "progressive", "randomization", "lattice",
+    "grid", "replicates_independent", "replicate_details", "uniform_p", "in_unit_cube",
+    "projections", "best_known_star", "slopes"``) and ``"claims"``. ``claims`` (a dict of
+    `CLAIM_KEYS`) are checked against the measurements; None checks none. ``slopes`` are
+    RMSE slopes measured by `audit_sampler` (a point file has none)."""
     data = _as_replicates(points)
     count, n, dim = data.shape
-    inside = in_unit_cube(data)
-    clipped = np.clip(data, 0.0, np.nextafter(1.0, 0.0))
-    per_replicate_latin = [latin(r) for r in clipped]
-    latin_all = [all(flags[k] for flags in per_replicate_latin) for k in range(dim)]
-    t_value = None
-    power = n >= 2 and n & (n - 1) == 0
-    # a point outside [0, 1) has no digits to count: no t-value for such a set
-    if power and dim >= 2 and inside:
-        worst = {}
-        for r in clipped:
-            for pair, t in t_values(r).items():
-                worst[pair] = max(worst.get(pair, 0), t)
-        t_value = worst
-    prog = None
-    if dim >= 2 and n >= 2:
-        results = [progressive(r) for r in clipped]
-        prog = {"prefixes": all(p["prefixes"] for p in results),
-                "blocks": all(p["blocks"] for p in results)}
-    independent, details = (replicate_independence(clipped) if count > 1
-                            else (None, {"identical": None, "same_sets": [], "shared_dimensions": [],
-                                         "lag1": [], "lag1_p": None, "alpha": None}))
-    report = {
-        "sampler": name, "n": n, "dim": dim, "replicates": count,
-        "latin": latin_all, "t_value": t_value, "progressive": prog,
-        "randomization": randomization(clipped, net_pairs=[
-            tuple(int(v) for v in pair.split(",")) for pair, t in (t_value or {}).items() if t == 0]),
-        "replicates_independent": independent, "replicate_details": details,
-        "uniform_p": uniform_p(clipped), "in_unit_cube": inside,
-        "projections": projections(clipped) if dim >= 2 else {},
-        "slopes": slopes,
-        "grid": None,
-        # the smallest fraction over replicates of random triples x_i - x_j + x_k that
-        # land on a point (1 for every shifted rank-1 lattice)
-        "lattice": (None if n < 2 else
-                    min(lattice_closed_fraction(r, rng=index) for index, r in enumerate(clipped))),
-    }
-    report["best_known_star"] = _best_known(report) if dim == 2 else None
-    declared = (claims or {}).get("grid")
-    if declared is not None:
-        cards = [declared_grid(r, declared) for r in clipped]
-        report["grid"] = {"declared": declared, "cells": cards[0]["cells"],
-                          "one_per_cell": all(c["one_per_cell"] for c in cards),
-                          "max_count": max(c["max_count"] for c in cards)}
+    measured = Points(data, np.clip(data, 0.0, np.nextafter(1.0, 0.0)), in_unit_cube(data),
+                      claims or {}, slopes)
+    report = {"sampler": name, "n": n, "dim": dim, "replicates": count, **measure(measured)}
     report["claims"] = evaluate_claims(report, claims or {})
     return report
-
-
-def _best_known(report):
-    """The replicates' mean star discrepancy against the lowest known for their n."""
-    from ..best_known import compare_star
-
-    return compare_star(report["projections"]["0,1"]["star"], report["n"])
 
 
 def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0, slopes=True, return_points=False,
@@ -126,21 +81,26 @@ def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0, slopes=True, re
     # slopes go through the checked sampler call, which refuses points outside [0, 1):
     # their RMSE would mean nothing, and the report says so (in_unit_cube False)
     if slopes and in_unit_cube(data) and (info is None or info.default_dim >= 2 or dim >= 2):
-        from ._slopes import slopes as measure
-
-        def one_at_a_time(n, dim=2, *, rng=None, batch=None):
-            # a pattern per call, each from its own generator: a function that ignores
-            # ``batch`` (or its seed) is measured as it behaves
-            gens = np.random.default_rng(rng).spawn(batch or 1)
-            points = np.stack([np.asarray(fn(n, 2, rng=g), dtype=np.float64).reshape(n, 2)
-                               for g in gens])
-            return points if batch else points[0]
         bar.update()
         bar.set_description("samplab audit: RMSE slopes")
-        measured = measure(one_at_a_time, rng=root.spawn(1)[0])
+        measured = _slopes_of(fn, root.spawn(1)[0])
     bar.update(2 - bar.n)
     bar.set_description("samplab audit: checks")
     report = audit_points(data, name=name, claims=claims, slopes=measured)
     bar.update()
     bar.close()
     return (report, data) if return_points else report
+
+
+def _slopes_of(fn, seed):
+    """RMSE slopes of the sampler function ``fn`` in 2D (`_slopes.slopes`)."""
+    from ._slopes import slopes as measure
+
+    def one_at_a_time(n, dim=2, *, rng=None, batch=None):
+        # a pattern per call, each from its own generator: a function that ignores
+        # ``batch`` (or its seed) is measured as it behaves
+        gens = np.random.default_rng(rng).spawn(batch or 1)
+        points = np.stack([np.asarray(fn(n, 2, rng=g), dtype=np.float64).reshape(n, 2)
+                           for g in gens])
+        return points if batch else points[0]
+    return measure(one_at_a_time, rng=seed)
