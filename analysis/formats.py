@@ -89,6 +89,18 @@ def _array_row(index):
 
 
 def _text_points(path, data):
+    """(points (k, n, d), where) of a csv, UTK or PSA text file's bytes."""
+    lines = _text_lines(path, data)
+    comma = any("," in line for _, line in lines)
+    blocks, numbers = _realisations(path, _without_header(path, lines, comma), comma)
+    points = np.array(blocks, dtype=np.float64)
+    line_of = np.array(numbers).reshape(points.shape[:2])
+    return points, lambda index: f"line {line_of[index]}"
+
+
+def _text_lines(path, data):
+    """The file's non-blank lines as (line number, stripped text), or ValueError for
+    binary content or an empty file."""
     if b"\0" in data:
         offset = data.index(b"\0")
         raise ValueError(f"{path!r} is not a point file: binary content (a NUL byte at "
@@ -102,19 +114,28 @@ def _text_points(path, data):
              if line.strip()]
     if not lines:
         raise ValueError(f"{path!r}: empty point file")
-    comma = any("," in line for _, line in lines)
+    return lines
+
+
+def _without_header(path, lines, comma):
+    """``lines`` without a csv header of column names or a PSA count line (checked)."""
     first = lines[0][1]
     if not first.startswith("#") and not _numeric(first.split(",") if comma else first.split()):
-        lines = lines[1:]                       # a header of column names
-        if not lines:
+        if len(lines) == 1:
             raise ValueError(f"{path!r}: a csv header and no points")
-    elif not comma and len(first.split()) == 1 and first.isdigit() and len(lines) > 1 \
+        return lines[1:]
+    if not comma and len(first.split()) == 1 and first.isdigit() and len(lines) > 1 \
             and len(lines[1][1].split()) > 1:   # PSA: the count alone, then rows
-        expected = int(first)
-        lines = lines[1:]
-        if len(lines) != expected:
-            raise ValueError(f"{path!r}: the PSA header says {expected} points, the file "
-                             f"holds {len(lines)}")
+        if len(lines) - 1 != int(first):
+            raise ValueError(f"{path!r}: the PSA header says {int(first)} points, the file "
+                             f"holds {len(lines) - 1}")
+        return lines[1:]
+    return lines
+
+
+def _realisations(path, lines, comma):
+    """(blocks of rows, the line number of each row): UTK separates realisations by
+    '#' lines; every row as wide as the first, every block as long as the others."""
     blocks, block, numbers, width = [], [], [], None
     for number, line in lines:
         if line.startswith("#"):                # UTK: between realisations
@@ -122,15 +143,9 @@ def _text_points(path, data):
                 blocks.append(block)
             block = []
             continue
-        fields = line.split(",") if comma else line.split()
-        try:
-            row = [float(v) for v in fields]
-        except ValueError:
-            raise ValueError(f"{path!r} line {number}: {line[:60]!r} is not a row of numbers "
-                             "(csv, UTK or PSA)") from None
-        if width is None:
-            width = len(row)
-        elif len(row) != width:
+        row = _row(path, number, line, comma)
+        width = len(row) if width is None else width
+        if len(row) != width:
             raise ValueError(f"{path!r} line {number}: {len(row)} values, the first row has {width}")
         block.append(row)
         numbers.append(number)
@@ -140,9 +155,15 @@ def _text_points(path, data):
         raise ValueError(f"{path!r}: no points")
     if len({len(b) for b in blocks}) != 1:
         raise ValueError(f"{path!r}: realisations of different sizes {sorted({len(b) for b in blocks})}")
-    points = np.array(blocks, dtype=np.float64)
-    line_of = np.array(numbers).reshape(points.shape[:2])
-    return points, lambda index: f"line {line_of[index]}"
+    return blocks, numbers
+
+
+def _row(path, number, line, comma):
+    try:
+        return [float(v) for v in (line.split(",") if comma else line.split())]
+    except ValueError:
+        raise ValueError(f"{path!r} line {number}: {line[:60]!r} is not a row of numbers "
+                         "(csv, UTK or PSA)") from None
 
 
 def _numeric(fields):
