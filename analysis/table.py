@@ -11,11 +11,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._cases import (ADAPTIVE, _adaptive_cases, _check_lists, _check_table_memory,  # noqa: F401
+                     _table_samplers, applicable_samplers, check_case)
+
 DEFAULT_SCENE = "checker-tilted"
 DEFAULT_SPP = (16,)
 DEFAULT_TRIALS = 16
 STRATEGIES = ("shuffled", "joint", "identity", "adaptive")
-ADAPTIVE = {"four-corners": "four-corners", "variance": "variance-adaptive"}
 
 
 def case_seed(seed, sampler, spp, strategy, trial):
@@ -23,69 +25,6 @@ def case_seed(seed, sampler, spp, strategy, trial):
     ``SeedSequence(seed, spawn_key=(crc32(sampler), spp, strategy, trial))``."""
     key = (zlib.crc32(sampler.encode()), int(spp), STRATEGIES.index(strategy), int(trial))
     return np.random.SeedSequence(seed, spawn_key=key)
-
-
-def check_case(scene, sampler, spp, strategy):
-    """Raise ValueError (naming sampler, spp and strategy) if the case cannot run."""
-    from raytrace import camera_samples
-
-    try:
-        camera_samples(scene, sampler, spp, strategy, np.random.default_rng(0), 1)
-    except ValueError as exc:
-        raise ValueError(f"sampler {sampler!r} cannot make {spp} samples per pixel with "
-                         f"strategy {strategy!r} on scene {scene.name!r}: {exc}") from None
-
-
-def _check_adaptive(scene, name, budget):
-    """Raise before any work if an adaptive row cannot run on this scene and budget."""
-    from raytrace.adaptive import check_four_corners, check_variance_adaptive
-
-    if name == "four-corners":
-        check_four_corners(scene, budget)
-    else:
-        check_variance_adaptive(budget)
-
-
-def applicable_samplers(scene, spps, strategy, left_out=None):
-    """Registered samplers (but the serial ones) that can run every asked case; the others
-    go into ``left_out`` (a list, if given) as ``{"sampler", "reason"}``."""
-    import samplers
-
-    names = []
-    for name in samplers.names():
-        if samplers.info(name).serial:          # only when asked for by name
-            if left_out is not None:
-                left_out.append({"sampler": name, "reason": "serial (slow); name it in "
-                                 "samplers= (--samplers) to include it"})
-            continue
-        try:
-            for spp in spps:
-                check_case(scene, name, spp, strategy)
-        except ValueError as exc:
-            if left_out is not None:
-                left_out.append({"sampler": name, "reason": str(exc).split(": ", 1)[-1]})
-            continue
-        names.append(name)
-    return names
-
-
-def _check_table_memory(scene, cases, trials, workers):
-    """ValueError before any work when the renders in flight and the kept images will not
-    fit (a table at 10**8 spp died after 78 s in a worker the kernel had killed)."""
-    from raytrace import render_memory
-    from samplers import available_memory, check_memory
-
-    columns, rows = scene.camera.resolution
-    largest = max(spp for _, spp, _ in cases)
-    # every trial's image is kept, then stacked per case (a second copy of one case)
-    kept = 8 * columns * rows * (len(cases) * trials + trials)
-    # when the kept images alone do not fit, no --spp or --workers will help
-    hint = (f"; lower --resolution (now {columns}x{rows}), --trials or --samplers"
-            if kept > available_memory() else "; lower --spp, --trials or --workers")
-    check_memory(kept + min(workers, len(cases) * trials) * render_memory(scene, largest),
-                 f"the table ({len(cases)} case{'s' if len(cases) > 1 else ''} x {trials} trials, "
-                 f"spp up to {largest}, "
-                 f"{workers} workers)", hint)
 
 
 # a row's bootstrap-t coverage from at most this many random pixels (binomial SE <= 0.008;
@@ -177,7 +116,6 @@ def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFA
     ValueError of bad input is raised here, before any render. With the engine
     'numba', the compiled kernels are loaded on return."""
     import raytrace
-    import samplers as samplers_pkg
     from samplers import check_int
 
     from .timing import ENGINES, table_engine
@@ -187,40 +125,19 @@ def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFA
     scene = raytrace.load_scene(scene)
     trials = check_int(trials, "trials", minimum=2)
     spps = [check_int(s, "spp") for s in spps]
-    if not spps:
-        raise ValueError("spp must name at least one sample count")
-    for what, values in (("spp", spps), ("strategies", list(strategies)),
-                         ("samplers", list(samplers or ()))):
-        if len(set(values)) != len(values):
-            twice = next(v for v in values if values.count(v) > 1)
-            raise ValueError(f"{what} names {twice} twice (duplicate rows); give each once")
-    for strategy in strategies:
-        if strategy not in raytrace.STRATEGIES:
-            raise ValueError(f"strategy must be one of {raytrace.STRATEGIES}, got {strategy!r} "
-                             "(adaptive rows come from adaptive=, --adaptive on the command line)")
+    _check_lists(spps, strategies, samplers)
     workers = (os.cpu_count() or 1) if workers is None else check_int(workers, "workers")
     # memory first: checking a case draws its pixel's samples, seconds a sampler at 10**8
     # spp (with every sampler asked for, one sampler's cases are a lower bound)
     _check_table_memory(scene, [(name, spp, strategy) for name in samplers or ["any"]
                                 for spp in spps for strategy in strategies], trials, workers)
     left_out = []
-    if samplers is None:
-        names = applicable_samplers(scene, spps, strategies[0], left_out)
-    else:
-        names = list(samplers)
-        for name in names:
-            samplers_pkg.info(name)
-    if not names:
-        raise ValueError("no sampler applies to this scene and these sample counts")
+    names = _table_samplers(scene, samplers, spps, strategies, left_out)
     cases = [(name, spp, strategy) for name in names for spp in spps for strategy in strategies]
     for case in cases:                       # every error before any work starts
         check_case(scene, *case)
     budget = spps[0] if budget is None else check_int(budget, "budget")
-    for kind in adaptive:
-        if kind not in ADAPTIVE:
-            raise ValueError(f"adaptive must be one of {list(ADAPTIVE)}, got {kind!r}")
-        _check_adaptive(scene, ADAPTIVE[kind], budget)
-        cases.append((ADAPTIVE[kind], budget, "adaptive"))
+    cases += _adaptive_cases(scene, adaptive, budget)
     _check_table_memory(scene, cases, trials, workers)
     # one engine for every row, chosen (and its kernels loaded) before any work: 'auto'
     # deciding per table from its rays timed small tables on numpy and big ones compiled

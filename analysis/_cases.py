@@ -1,0 +1,118 @@
+"""An error table's cases, checked before any work: whether each (sampler, spp,
+strategy) can run on the scene, which samplers apply, the adaptive rows, and whether
+the renders in flight and the kept images fit in memory."""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: the adaptive rows a table takes (adaptive=), by the samplers' names in raytrace.adaptive
+ADAPTIVE = {"four-corners": "four-corners", "variance": "variance-adaptive"}
+
+
+def check_case(scene, sampler, spp, strategy):
+    """Raise ValueError (naming sampler, spp and strategy) if the case cannot run."""
+    from raytrace import camera_samples
+
+    try:
+        camera_samples(scene, sampler, spp, strategy, np.random.default_rng(0), 1)
+    except ValueError as exc:
+        raise ValueError(f"sampler {sampler!r} cannot make {spp} samples per pixel with "
+                         f"strategy {strategy!r} on scene {scene.name!r}: {exc}") from None
+
+
+def _check_adaptive(scene, name, budget):
+    """Raise before any work if an adaptive row cannot run on this scene and budget."""
+    from raytrace.adaptive import check_four_corners, check_variance_adaptive
+
+    if name == "four-corners":
+        check_four_corners(scene, budget)
+    else:
+        check_variance_adaptive(budget)
+
+
+def applicable_samplers(scene, spps, strategy, left_out=None):
+    """Registered samplers (but the serial ones) that can run every asked case; the others
+    go into ``left_out`` (a list, if given) as ``{"sampler", "reason"}``."""
+    import samplers
+
+    names = []
+    for name in samplers.names():
+        if samplers.info(name).serial:          # only when asked for by name
+            if left_out is not None:
+                left_out.append({"sampler": name, "reason": "serial (slow); name it in "
+                                 "samplers= (--samplers) to include it"})
+            continue
+        try:
+            for spp in spps:
+                check_case(scene, name, spp, strategy)
+        except ValueError as exc:
+            if left_out is not None:
+                left_out.append({"sampler": name, "reason": str(exc).split(": ", 1)[-1]})
+            continue
+        names.append(name)
+    return names
+
+
+def _check_table_memory(scene, cases, trials, workers):
+    """ValueError before any work when the renders in flight and the kept images will not
+    fit (a table at 10**8 spp died after 78 s in a worker the kernel had killed)."""
+    from raytrace import render_memory
+    from samplers import available_memory, check_memory
+
+    columns, rows = scene.camera.resolution
+    largest = max(spp for _, spp, _ in cases)
+    # every trial's image is kept, then stacked per case (a second copy of one case)
+    kept = 8 * columns * rows * (len(cases) * trials + trials)
+    # when the kept images alone do not fit, no --spp or --workers will help
+    hint = (f"; lower --resolution (now {columns}x{rows}), --trials or --samplers"
+            if kept > available_memory() else "; lower --spp, --trials or --workers")
+    check_memory(kept + min(workers, len(cases) * trials) * render_memory(scene, largest),
+                 f"the table ({len(cases)} case{'s' if len(cases) > 1 else ''} x {trials} trials, "
+                 f"spp up to {largest}, "
+                 f"{workers} workers)", hint)
+
+
+def _check_lists(spps, strategies, samplers):
+    """ValueError for no count, a duplicate count, strategy or sampler (duplicate
+    rows), or an unknown strategy."""
+    import raytrace
+
+    if not spps:
+        raise ValueError("spp must name at least one sample count")
+    for what, values in (("spp", spps), ("strategies", list(strategies)),
+                         ("samplers", list(samplers or ()))):
+        if len(set(values)) != len(values):
+            twice = next(v for v in values if values.count(v) > 1)
+            raise ValueError(f"{what} names {twice} twice (duplicate rows); give each once")
+    for strategy in strategies:
+        if strategy not in raytrace.STRATEGIES:
+            raise ValueError(f"strategy must be one of {raytrace.STRATEGIES}, got {strategy!r} "
+                             "(adaptive rows come from adaptive=, --adaptive on the command line)")
+
+
+def _table_samplers(scene, samplers, spps, strategies, left_out):
+    """The rows' samplers: those named (each resolved: an unknown name is an error), or
+    every one that applies (the others into ``left_out``, with the reason)."""
+    import samplers as samplers_pkg
+
+    if samplers is None:
+        names = applicable_samplers(scene, spps, strategies[0], left_out)
+    else:
+        names = list(samplers)
+        for name in names:
+            samplers_pkg.info(name)
+    if not names:
+        raise ValueError("no sampler applies to this scene and these sample counts")
+    return names
+
+
+def _adaptive_cases(scene, adaptive, budget):
+    """(sampler, budget, 'adaptive') of each adaptive row, checked."""
+    cases = []
+    for kind in adaptive:
+        if kind not in ADAPTIVE:
+            raise ValueError(f"adaptive must be one of {list(ADAPTIVE)}, got {kind!r}")
+        _check_adaptive(scene, ADAPTIVE[kind], budget)
+        cases.append((ADAPTIVE[kind], budget, "adaptive"))
+    return cases
