@@ -61,26 +61,11 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None, format="png"
     ``counts`` choose the gallery's columns and point counts (default: every per-pixel
     sampler at 16 and 256 points). ``workers`` processes draw whole figures at once
     (default: one per core); the figures do not depend on it."""
-    from samplers import check_int, info
+    from samplers import check_int
 
-    from .style import FIGURE_FORMATS
-
-    from .._io import atomic_open
-    from .._pool import process_pool
     from .._progress import progress_bar
 
-    if format not in FIGURE_FORMATS:
-        raise ValueError(f"format must be one of {', '.join(FIGURE_FORMATS)}, got {format!r}")
-    names = list(FIGURES) if only is None else list(only)
-    for name in names:
-        if name not in FIGURES:
-            raise ValueError(f"unknown figure {name!r}; valid names: {', '.join(FIGURES)}")
-    if os.path.exists(out_dir) and not os.path.isdir(out_dir):
-        raise ValueError(f"-o {out_dir!r} is a file; give a folder for the figures")
-    for name in samplers or ():               # bad input before the folder is made
-        info(name)
-    for count in counts or ():
-        check_int(count, "counts")
+    names = _check_figures(out_dir, only, format, samplers, counts)
     workers = min(os.cpu_count() or 1, len(names)) if workers is None else check_int(workers, "workers")
     if not os.path.isdir(out_dir):
         os.makedirs(out_dir)
@@ -93,30 +78,66 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None, format="png"
                 _draw((name, paths[name], quick, gallery_options), None)
                 bar.update()
         else:
-            # whole figures on separate processes (mostly matplotlib time, which figures do
-            # not share), each figure's own work on one core. Workers draw into a scratch
-            # folder and this process writes the outputs, so an interrupted run (workers
-            # terminated mid-figure) leaves nothing half-written and names what it wrote
-            with tempfile.TemporaryDirectory(prefix="samplab-figures-") as scratch:
-                jobs = [(name, os.path.join(scratch, os.path.basename(paths[name])), quick,
-                         gallery_options) for name in names]
-                with process_pool(workers, len(jobs)) as pool:
-                    for name, drawn in pool.imap_unordered(partial(_draw, workers=1), jobs):
-                        with open(drawn, "rb") as source, atomic_open(paths[name], "wb") as target:
-                            shutil.copyfileobj(source, target)
-                        bar.update()
+            _draw_in_workers(names, paths, quick, gallery_options, workers, bar)
     finally:
         bar.close()
+    _write_index(out_dir, names, quick, format, samplers, counts)
+    return names
+
+
+def _check_figures(out_dir, only, format, samplers, counts):
+    """The figures' names, every argument checked before the folder is made."""
+    from samplers import check_int, info
+
+    from .style import FIGURE_FORMATS
+
+    if format not in FIGURE_FORMATS:
+        raise ValueError(f"format must be one of {', '.join(FIGURE_FORMATS)}, got {format!r}")
+    names = list(FIGURES) if only is None else list(only)
+    for name in names:
+        if name not in FIGURES:
+            raise ValueError(f"unknown figure {name!r}; valid names: {', '.join(FIGURES)}")
+    if os.path.exists(out_dir) and not os.path.isdir(out_dir):
+        raise ValueError(f"-o {out_dir!r} is a file; give a folder for the figures")
+    for name in samplers or ():
+        info(name)
+    for count in counts or ():
+        check_int(count, "counts")
+    return names
+
+
+def _draw_in_workers(names, paths, quick, gallery_options, workers, bar):
+    """Whole figures on separate processes (mostly matplotlib time, which figures do not
+    share), each figure's own work on one core. Workers draw into a scratch folder and
+    this process writes the outputs, so an interrupted run (workers terminated
+    mid-figure) leaves nothing half-written and names what it wrote."""
+    from .._io import atomic_open
+    from .._pool import process_pool
+
+    with tempfile.TemporaryDirectory(prefix="samplab-figures-") as scratch:
+        jobs = [(name, os.path.join(scratch, os.path.basename(paths[name])), quick,
+                 gallery_options) for name in names]
+        with process_pool(workers, len(jobs)) as pool:
+            for name, drawn in pool.imap_unordered(partial(_draw, workers=1), jobs):
+                with open(drawn, "rb") as source, atomic_open(paths[name], "wb") as target:
+                    shutil.copyfileobj(source, target)
+                bar.update()
+
+
+def _write_index(out_dir, names, quick, format, samplers, counts):
+    """out_dir/index.md: a row a figure with the command that reproduces it (an --only
+    run keeps the other figures' rows)."""
+    from .._io import atomic_open
+
     shown = {"--samplers": ",".join(samplers or ()), "--n": ",".join(map(str, counts or ()))}
     index = os.path.join(out_dir, "index.md")
-    entries = _index_entries(index)           # an --only run keeps the other figures' rows
+    entries = _index_entries(index)
     entries.update({n: f"| ![{n}]({n}.{format}) | {FIGURES[n][1]} | "
                        f"`{_command(n, out_dir, quick, format, shown)}` |" for n in names})
     lines = ["# samplab lecture figures", "", "| figure | what it shows | command |", "|---|---|---|"]
     lines += [entries[n] for n in FIGURES if n in entries]
     with atomic_open(index) as handle:
         handle.write("\n".join(lines) + "\n")
-    return names
 
 
 def _index_entries(index):
