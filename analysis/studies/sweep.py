@@ -17,102 +17,14 @@ import io
 import math
 import os
 import time
-import tomllib
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-SWEEP_KEYS = {"name", "seed", "trials", "output", "scenes", "integrands", "samplers",
-              "strategies", "spp"}
+from ._sweep_file import SWEEP_KEYS, Case, Sweep, _has_pyarrow, load_sweep  # noqa: F401
+
 COLUMNS = ["case", "trial", "target", "kind", "sampler", "strategy", "spp", "rmse", "mae",
            "max_abs", "mean_error", "error_autocorr", "seconds", "rays_per_s"]
-
-
-@dataclass(frozen=True)
-class Case:
-    index: int
-    kind: str            # "scene" or "integrand"
-    target: str
-    sampler: str
-    strategy: str
-    spp: int
-
-
-@dataclass(frozen=True)
-class Sweep:
-    name: str
-    seed: int
-    trials: int
-    output: Path
-    cases: tuple
-
-
-def _list(data, key, kind=str):
-    value = data.get(key, [])
-    if not isinstance(value, list) or not all(isinstance(v, kind) and not isinstance(v, bool)
-                                               for v in value):
-        raise ValueError(f"{key} must be a list of {kind.__name__}s, got {value!r}")
-    return value
-
-
-def load_sweep(path) -> Sweep:
-    """Read and validate a sweep file (see docs/sweeps.md); ValueError names the key."""
-    import samplers
-    from samplers import check_int
-
-    from ..integrands import get_integrand
-    from raytrace import load_scene
-
-    path = Path(path)
-    try:
-        data = tomllib.loads(path.read_text())
-    except FileNotFoundError:
-        raise ValueError(f"sweep file {str(path)!r} does not exist") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{path}: not valid TOML: {exc}") from None
-    unknown = sorted(set(data) - SWEEP_KEYS)
-    if unknown:
-        raise ValueError(f"{unknown[0]}: unknown key; valid keys: {', '.join(sorted(SWEEP_KEYS))}")
-    seed = check_int(data.get("seed", 0), "seed", minimum=0)
-    trials = check_int(data.get("trials", 8), "trials", minimum=2)
-    scenes, integrands = _list(data, "scenes"), _list(data, "integrands")
-    if not scenes and not integrands:
-        raise ValueError("scenes or integrands must name at least one target")
-    for scene in scenes:
-        load_scene(scene if not scene.endswith(".toml") else path.parent / scene)
-    for name in integrands:
-        get_integrand(name)
-    names = _list(data, "samplers")
-    if not names:
-        raise ValueError("samplers must name at least one sampler")
-    for name in names:
-        samplers.info(name)
-    strategies = _list(data, "strategies") or ["shuffled"]
-    spps = [check_int(v, "spp[i]") for v in _list(data, "spp", int)] or [16]
-    output = data.get("output", f"{data.get('name', path.stem)}")
-    if not isinstance(output, str):
-        raise ValueError(f"output must be a file name, got {output!r}")
-    output = path.parent / output
-    if not output.suffix:
-        output = output.with_suffix(".parquet" if _has_pyarrow() else ".csv")
-    targets = [("scene", s) for s in scenes] + [("integrand", i) for i in integrands]
-    cases, index = [], 0
-    for kind, target in targets:
-        for sampler in names:
-            for strategy in (strategies if kind == "scene" else ["joint"]):
-                for spp in spps:
-                    cases.append(Case(index, kind, target, sampler, strategy, spp))
-                    index += 1
-    return Sweep(str(data.get("name", path.stem)), seed, trials, output, tuple(cases))
-
-
-def _has_pyarrow():
-    try:
-        import pyarrow  # noqa: F401
-    except ImportError:
-        return False
-    return True
 
 
 def run_case(case, seed, trials, base_dir="."):
