@@ -133,6 +133,23 @@ def _check_cases(specs, integrand, n, scene, spp):
             check_case(scene, spec, spp, "shuffled")
 
 
+def _check_counts(per_interval, trials):
+    """(the values of R, the scene's trials), checked: each R >= 2 and named once, the
+    trials (default: the largest R) enough for one interval of the largest."""
+    from samplers import check_int
+
+    per_interval = [check_int(r, "per_interval[i]", minimum=2) for r in per_interval]
+    if not per_interval:
+        raise ValueError("per_interval must name at least one R >= 2")
+    if len(set(per_interval)) != len(per_interval):
+        raise ValueError(f"per_interval names an R twice: {per_interval}")
+    trials = max(per_interval) if trials is None else check_int(trials, "trials", minimum=2)
+    if trials < max(per_interval):
+        raise ValueError(f"trials must be at least the largest R ({max(per_interval)}) to make "
+                         f"one interval of it, got {trials}")
+    return per_interval, trials
+
+
 def coverage_study(integrand="sum-ueu", scene="checker-tilted", samplers=DEFAULT_SAMPLERS, *,
                    n=256, spp=16, per_interval=DEFAULT_PER_INTERVAL, intervals=DEFAULT_INTERVALS,
                    trials=None, controls=CONTROLS, rng=None, workers=None, progress=None):
@@ -184,17 +201,9 @@ def coverage_study(integrand="sum-ueu", scene="checker-tilted", samplers=DEFAULT
     from .._progress import progress_bar
     from ..integrands import get_integrand
 
-    per_interval = [check_int(r, "per_interval[i]", minimum=2) for r in per_interval]
-    if not per_interval:
-        raise ValueError("per_interval must name at least one R >= 2")
-    if len(set(per_interval)) != len(per_interval):
-        raise ValueError(f"per_interval names an R twice: {per_interval}")
+    per_interval, trials = _check_counts(per_interval, trials)
     n, spp = check_int(n, "n"), check_int(spp, "spp")
     intervals = check_int(intervals, "intervals", minimum=1)
-    trials = max(per_interval) if trials is None else check_int(trials, "trials", minimum=2)
-    if trials < max(per_interval):
-        raise ValueError(f"trials must be at least the largest R ({max(per_interval)}) to make "
-                         f"one interval of it, got {trials}")
     specs = list(samplers)
     if not specs:
         raise ValueError("samplers must name at least one sampler")
