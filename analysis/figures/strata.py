@@ -56,21 +56,8 @@ def guaranteed_strata(name, n, dims=(0, 1), dim=None):
     dim = info.default_dim if dim is None else dim
     power_of_two = n > 0 and n & (n - 1) == 0
     latin = claims.get("latin") is True or (claims.get("latin") == "power-of-two" and power_of_two)
-    parts, columns, rows = [], 1, 1
-    grid = claims.get("grid")
-    if grid == "balanced":
-        factors = samplers.balanced_factors(n, dim)
-        columns, rows = factors[dims[0]], factors[dims[1]]
-        parts.append(f"{columns} x {rows} grid")
-    elif grid == "pairs":
-        side = int(round(n ** 0.5))
-        if side * side == n:
-            columns = rows = side
-            parts.append(f"{side} x {side} in every pair")
-    elif claims.get("t_value") == 0 and power_of_two and tuple(dims) == (0, 1):
-        m = n.bit_length() - 1
-        columns, rows = 2 ** ((m + 1) // 2), 2 ** (m // 2)
-        parts.append(f"(0, {m}, 2)-net")
+    columns, rows, grid = _claimed_grid(claims, n, dims, dim)
+    parts = [grid] if grid else []
     if latin:
         parts.append("Latin")
     lattice = claims.get("lattice")
@@ -78,3 +65,23 @@ def guaranteed_strata(name, n, dims=(0, 1), dim=None):
             dim == 2 and samplers.fibonacci_index(n) is not None))):
         parts.append("a rank-1 lattice")            # a structure, not strata: no lines drawn
     return Strata(columns, rows, latin, ", ".join(parts))
+
+
+def _claimed_grid(claims, n, dims, dim):
+    """(columns, rows, its caption or None) of the cells the claims guarantee one point
+    in, on ``dims``: a balanced grid, an s x s grid in every pair, or a base-2 net's
+    most even elementary intervals."""
+    import samplers
+
+    grid = claims.get("grid")
+    if grid == "balanced":
+        factors = samplers.balanced_factors(n, dim)
+        columns, rows = factors[dims[0]], factors[dims[1]]
+        return columns, rows, f"{columns} x {rows} grid"
+    if grid == "pairs":
+        side = int(round(n ** 0.5))
+        return (side, side, f"{side} x {side} in every pair") if side * side == n else (1, 1, None)
+    if claims.get("t_value") == 0 and n > 0 and n & (n - 1) == 0 and tuple(dims) == (0, 1):
+        m = n.bit_length() - 1
+        return 2 ** ((m + 1) // 2), 2 ** (m // 2), f"(0, {m}, 2)-net"
+    return 1, 1, None
