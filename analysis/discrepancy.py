@@ -348,3 +348,19 @@ def discrepancies(points, *, quadratic_limit=QUADRATIC_LIMIT):
     if p.shape[1] == 2:
         out["star"] = star_discrepancy_2d(p)
     return out
+
+
+def discrepancy_summary(patterns):
+    """Mean and standard deviation (ddof 1) over patterns (R, n, d), R >= 2, of each of
+    `discrepancies`: ``{name: {"mean", "std"}}``.
+
+    Examples
+    --------
+    >>> import samplers
+    >>> summary = discrepancy_summary(samplers.jittered(16, rng=0, batch=4))
+    >>> sorted(summary["star"])
+    ['mean', 'std']
+    """
+    table = [discrepancies(p) for p in patterns]
+    return {k: {"mean": float(np.mean([t[k] for t in table])),
+                "std": float(np.std([t[k] for t in table], ddof=1))} for k in table[0]}

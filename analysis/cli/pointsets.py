@@ -100,7 +100,7 @@ def run_discrepancy(args):
     import samplers
     from samplers import check_int
 
-    from ..discrepancy import discrepancies, left_out_note
+    from ..discrepancy import discrepancy_summary, left_out_note
 
     chosen = chosen_samplers(args)
     infos = [samplers.info(name) for name in chosen]
@@ -120,11 +120,8 @@ def run_discrepancy(args):
     for name, info, dim, seed in zip(chosen, infos, dims, np.random.SeedSequence(args.seed).spawn(len(chosen))):
         # one sampler alone keeps the seed it always had, so its numbers do not move
         patterns = info(args.n, dim, rng=args.seed if len(chosen) == 1 else seed, batch=trials)
-        table = [discrepancies(p) for p in patterns]
-        summary = {k: {"mean": float(np.mean([t[k] for t in table])),
-                       "std": float(np.std([t[k] for t in table], ddof=1))} for k in table[0]}
         results.append({"sampler": name, "n": args.n, "dim": dim, "trials": trials,
-                        "seed": args.seed, "discrepancy": summary})
+                        "seed": args.seed, "discrepancy": discrepancy_summary(patterns)})
     if args.format == "json":
         print(dumps(results[0] if len(results) == 1 else results))
         return 0
