@@ -98,16 +98,7 @@ def pareto_figure(result, path):
     fig, ax = plt.subplots(figsize=(8.5, 6), layout="constrained")
     rows = result["rows"]
     fixed = [overhead_dominated(r) for r in rows]
-    for name in dict.fromkeys(r["sampler"] for r in rows):
-        mine = [(r, f) for r, f in zip(rows, fixed) if r["sampler"] == name]
-        line, = ax.plot([r["seconds"] for r, _ in mine], [r["rmse"] for r, _ in mine], "-",
-                        label=name)
-        color = line.get_color()
-        for r, f in mine:                     # each point's samples per pixel
-            ax.plot(r["seconds"], r["rmse"], "o", ms=5, color=color, mec=color,
-                    mfc="white" if f else color)
-            ax.annotate(f"{r['spp']:g}", (r["seconds"], r["rmse"]), textcoords="offset points",
-                        xytext=(4, 3), fontsize=8, color=color)
+    _sampler_lines(ax, rows, fixed)
     points = [(r["seconds"], r["rmse"]) for r in rows]
     front = pareto_frontier(points)
     ax.plot([points[i][0] for i in front], [points[i][1] for i in front], "k--", lw=1.5,
@@ -126,6 +117,21 @@ def pareto_figure(result, path):
            ylabel="RMSE", title=title)
     ax.legend(handles=handles, ncol=2)
     save(fig, path)
+
+
+def _sampler_lines(ax, rows, fixed):
+    """A line a sampler through its rows' (seconds, RMSE), each point labelled with its
+    samples per pixel and drawn open where ``fixed`` (its time mostly fixed cost)."""
+    for name in dict.fromkeys(r["sampler"] for r in rows):
+        mine = [(r, f) for r, f in zip(rows, fixed) if r["sampler"] == name]
+        line, = ax.plot([r["seconds"] for r, _ in mine], [r["rmse"] for r, _ in mine], "-",
+                        label=name)
+        color = line.get_color()
+        for r, f in mine:
+            ax.plot(r["seconds"], r["rmse"], "o", ms=5, color=color, mec=color,
+                    mfc="white" if f else color)
+            ax.annotate(f"{r['spp']:g}", (r["seconds"], r["rmse"]), textcoords="offset points",
+                        xytext=(4, 3), fontsize=8, color=color)
 
 
 def variance_figure(mean, variance, blurred, title, path):
