@@ -142,10 +142,15 @@ def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFA
     # one engine for every row, chosen (and its kernels loaded) before any work: 'auto'
     # deciding per table from its rays timed small tables on numpy and big ones compiled
     engine = table_engine(scene, engine, adaptive=bool(adaptive))
-    jobs = [(scene, name, spp, strategy, case_seed(seed, name, spp, strategy, t), engine)
-            for name, spp, strategy in cases for t in range(trials)]
     return TablePlan(scene, names, spps, cases, trials, seed, tuple(strategies), budget,
-                     tuple(adaptive), workers, left_out, jobs, engine)
+                     tuple(adaptive), workers, left_out, _jobs(scene, cases, trials, seed, engine),
+                     engine)
+
+
+def _jobs(scene, cases, trials, seed, engine):
+    """A job a trial of each case: (scene, sampler, spp, strategy, its seed, engine)."""
+    return [(scene, name, spp, strategy, case_seed(seed, name, spp, strategy, t), engine)
+            for name, spp, strategy in cases for t in range(trials)]
 
 
 def run_plan(plan, progress=None, *, cancelled=None):

@@ -61,11 +61,8 @@ def read_replicates(paths):
     return np.concatenate(stacks)
 
 
-def run_audit(args):
-    from .._io import write_text
-    from ..audit import audit_points, audit_sampler
-    from ..audit._report import to_json, to_markdown
-
+def _audit_targets(args):
+    """The point files audited (empty for a sampler), every argument checked first."""
     files = [t for t in args.target if _is_point_file(t)]
     if files and len(files) != len(args.target):
         raise ValueError("give either one sampler or point files, not both")
@@ -74,14 +71,23 @@ def run_audit(args):
     if args.trials < 2:
         raise ValueError(f"--trials must be >= 2 (independence needs two replicates), got {args.trials}")
     check_suffix(args.figure, FIGURE_SUFFIXES, "--figure")
+    unused = [o for o, d in (("-n", "n"), ("--dim", "dim"), ("--trials", "trials"),
+                             ("--seed", "seed")) if d in args._given]
+    if files and unused:
+        # `audit FILE --n 16` audited the file's own points as if 16 had been used
+        raise ValueError(f"{', '.join(unused)} {'does' if len(unused) == 1 else 'do'} not "
+                         "apply to point files, audited as read (n, d and the replicates "
+                         "are the files'); give them with a sampler")
+    return files
+
+
+def run_audit(args):
+    from .._io import write_text
+    from ..audit import audit_points, audit_sampler
+    from ..audit._report import to_json, to_markdown
+
+    files = _audit_targets(args)
     if files:
-        unused = [o for o, d in (("-n", "n"), ("--dim", "dim"), ("--trials", "trials"),
-                                 ("--seed", "seed")) if d in args._given]
-        if unused:
-            # `audit FILE --n 16` audited the file's own points as if 16 had been used
-            raise ValueError(f"{', '.join(unused)} {'does' if len(unused) == 1 else 'do'} not "
-                             "apply to point files, audited as read (n, d and the replicates "
-                             "are the files'); give them with a sampler")
         replicates = read_replicates(files)
         report = audit_points(replicates, name=", ".join(files))
     else:
