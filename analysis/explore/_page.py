@@ -147,112 +147,136 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
           trials=None):
     """The explorer as a Panel layout (in a notebook, or served by `samplab explore`)."""
     import panel as pn
-    import raytrace
-
-    from ..table import Cancelled
 
     options = {**DEFAULTS, **{k: v for k, v in dict(
         scene=scene, samplers=samplers, spp=spp, strategy=strategy, seed=seed,
         resolution=resolution, trials=trials).items() if v is not None}}
-    import samplers as samplers_pkg
+    page = _Explorer(options)
+    for widget in page.widgets:
+        widget.param.watch(page.update, "value")
+    header = pn.pane.HTML("<h2 style='margin:0'>samplab explore</h2>", height=30)
+    controls = pn.Row(*page.widgets, sizing_mode="stretch_width")
+    pictures = pn.Row(page.left.layout(), pn.Spacer(width=20), page.right.layout())
+    layout = pn.Column(header, controls, pn.Row(page.table, pn.Column(page.changed, page.status)),
+                       pictures, sizing_mode="stretch_width")
+    pn.state.onload(page.update)
+    layout._samplab_update = page.update   # for notebooks and tests: run one update now
+    return layout
 
-    names = samplers_pkg.names()
-    w_scene = pn.widgets.AutocompleteInput(name="Scene (built-in or scene file)", value=options["scene"],
-                                           options=raytrace.builtin_scenes(), restrict=False,
-                                           min_characters=0, case_sensitive=False, width=260)
-    w_left = pn.widgets.AutocompleteInput(name="Sampler A", value=options["samplers"][0],
-                                          options=names, restrict=False, min_characters=0, width=160)
-    w_right = pn.widgets.AutocompleteInput(name="Sampler B", value=options["samplers"][1],
-                                           options=names, restrict=False, min_characters=0, width=160)
+
+def _widgets(options):
+    """The page's inputs: scene, samplers A and B, spp, strategy, seed, width, trials."""
+    import panel as pn
+    import raytrace
+    import samplers
+
+    names = samplers.names()
     # text boxes, not IntInput: its bounded number box kept 0, -4 or abc in view while
     # the page went on showing the old results as done; whatever is typed now reaches
     # the compute layer (check_request), and the page says what is wrong
-    w_spp = pn.widgets.TextInput(name="spp", value=str(options["spp"]), width=90)
-    w_strategy = pn.widgets.Select(name="Strategy", value=options["strategy"],
-                                   options=list(raytrace.STRATEGIES), width=110)
-    w_seed = pn.widgets.TextInput(name="Seed", value=str(options["seed"]), width=90)
-    w_resolution = pn.widgets.Select(name="Width (px)", value=int(options["resolution"]),
-                                     options=list(RESOLUTIONS), width=100)
-    w_trials = pn.widgets.TextInput(name="Trials", value=str(options["trials"]), width=80)
-    widgets = [w_scene, w_left, w_right, w_spp, w_strategy, w_seed, w_resolution, w_trials]
+    return [
+        pn.widgets.AutocompleteInput(name="Scene (built-in or scene file)", value=options["scene"],
+                                     options=raytrace.builtin_scenes(), restrict=False,
+                                     min_characters=0, case_sensitive=False, width=260),
+        pn.widgets.AutocompleteInput(name="Sampler A", value=options["samplers"][0],
+                                     options=names, restrict=False, min_characters=0, width=160),
+        pn.widgets.AutocompleteInput(name="Sampler B", value=options["samplers"][1],
+                                     options=names, restrict=False, min_characters=0, width=160),
+        pn.widgets.TextInput(name="spp", value=str(options["spp"]), width=90),
+        pn.widgets.Select(name="Strategy", value=options["strategy"],
+                          options=list(raytrace.STRATEGIES), width=110),
+        pn.widgets.TextInput(name="Seed", value=str(options["seed"]), width=90),
+        pn.widgets.Select(name="Width (px)", value=int(options["resolution"]),
+                          options=list(RESOLUTIONS), width=100),
+        pn.widgets.TextInput(name="Trials", value=str(options["trials"]), width=80),
+    ]
 
-    left = Column("A")
-    right = Column("B", error_mapper=left.error_mapper)
-    status = pn.pane.HTML('<span class="samplab-status">computing...</span>', width=440)
-    changed = pn.pane.HTML("", width=440, styles={"font-size": "15px"})
-    table = pn.pane.HTML("", width=790)        # its ten columns, the engine last
-    generation = itertools.count()
-    latest = [0]
 
+class _Explorer:
+    """The page's state: its inputs, the two columns, the table and status panes, and
+    the number of the latest request (an older one's results are dropped)."""
+
+    KEYS = ("scene", "left", "right", "spp", "strategy", "seed", "resolution", "trials")
+
+    def __init__(self, options):
+        import panel as pn
+
+        self.widgets = _widgets(options)
+        self.left = Column("A")
+        self.right = Column("B", error_mapper=self.left.error_mapper)
+        self.status = pn.pane.HTML('<span class="samplab-status">computing...</span>', width=440)
+        self.changed = pn.pane.HTML("", width=440, styles={"font-size": "15px"})
+        self.table = pn.pane.HTML("", width=790)        # its ten columns, the engine last
+        self.generation = itertools.count()
+        self.latest = 0
+
+    def request(self):
+        values = dict(zip(self.KEYS, (w.value for w in self.widgets)))
+        values["scene"] = values["scene"].strip()
+        return values
+
+    @staticmethod
     def prepare(request):
         """The request checked before any work, as `samplab table` checks it (scene
         file, typed numbers, cases, memory), and the page's notes on it."""
         request = check_request(request)
-        scene_ = scene_at(request["scene"], request["resolution"])
-        names = check_sides(scene_, (request["left"], request["right"]), request["spp"],
+        scene = scene_at(request["scene"], request["resolution"])
+        names = check_sides(scene, (request["left"], request["right"]), request["spp"],
                             request["strategy"], request["trials"], request["seed"])
-        return request, scene_, names, request_notes(scene_, names, request["spp"],
-                                                     request["trials"])
+        return request, scene, names, request_notes(scene, names, request["spp"],
+                                                    request["trials"])
 
-    def compute(request, scene_, names, mine):
+    def compute(self, request, scene, names, mine):
         def cancelled():
-            return latest[0] != mine
-        sides = [compute_side(scene_, name, request["spp"], request["strategy"], request["seed"],
+            return self.latest != mine
+        sides = [compute_side(scene, name, request["spp"], request["strategy"], request["seed"],
                               request["trials"], cancelled=cancelled)
                  for name in names]
         uniform = next((s.row for s in sides if s.sampler == "uniform" and s.strategy == sides[0].strategy), None)
         if uniform is None:
-            uniform = compute_side(scene_, "uniform", request["spp"], sides[0].strategy,
+            uniform = compute_side(scene, "uniform", request["spp"], sides[0].strategy,
                                    request["seed"], request["trials"], cancelled=cancelled).row
         return sides, uniform
 
-    async def update(*_):
+    def _status(self, mine, text):
+        self.status.object = f'<span class="samplab-status" data-request="{mine}">{text}</span>'
+
+    def _failed(self, mine, exc):
+        if self.latest == mine:
+            message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            self.status.object = (f'<span class="samplab-error" data-request="{mine}" '
+                                  f'style="color:#b00">{html.escape(message)}</span>')
+
+    async def update(self, *_):
+        import panel as pn
+
+        from ..table import Cancelled
+
         doc = pn.state.curdoc
-        mine = next(generation) + 1
-        latest[0] = mine
-        request = {"scene": w_scene.value.strip(), "left": w_left.value, "right": w_right.value,
-                   "spp": w_spp.value, "strategy": w_strategy.value, "seed": w_seed.value,
-                   "resolution": w_resolution.value, "trials": w_trials.value}
-
-        def failed(exc):
-            if latest[0] == mine:
-                message = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-                status.object = (f'<span class="samplab-error" data-request="{mine}" '
-                                 f'style="color:#b00">{html.escape(message)}</span>')
-
-        status.object = f'<span class="samplab-status" data-request="{mine}">computing...</span>'
+        mine = next(self.generation) + 1
+        self.latest = mine
+        self._status(mine, "computing...")
         loop = asyncio.get_running_loop()
         try:
             # the checks too off the event loop (a case check draws a pixel's samples:
             # 0.7-1.1 s at 10**7 spp); an older request yields the thread within ms
-            request, scene_, names, notes = await loop.run_in_executor(_executor, prepare, request)
-            if latest[0] != mine:
+            request, scene, names, notes = await loop.run_in_executor(_executor, self.prepare,
+                                                                      self.request())
+            if self.latest != mine:
                 return
             if notes:
-                status.object = (f'<span class="samplab-status" data-request="{mine}">computing...'
-                                 + "".join(f"; {html.escape(n)}" for n in notes) + "</span>")
-            sides, uniform = await loop.run_in_executor(_executor, compute, request, scene_,
+                self._status(mine, "computing..." + "".join(f"; {html.escape(n)}" for n in notes))
+            sides, uniform = await loop.run_in_executor(_executor, self.compute, request, scene,
                                                         names, mine)
         except Cancelled:
             return
         except (ValueError, TypeError, OSError) as exc:
-            return failed(exc)                 # the old results stay, no longer marked done
-        if latest[0] != mine:
+            return self._failed(mine, exc)     # the old results stay, no longer marked done
+        if self.latest != mine:
             return                                       # a newer request replaced this one
 
         def apply():
-            if latest[0] != mine:
-                return
-            span = max(float(np.abs(s.error).max()) for s in sides) or 1.0
-            left.error_mapper.update(low=-span, high=span)
-            for column, side in zip((left, right), sides):
-                column.show(side)
-            changed.object = f'<span class="samplab-changed">{html.escape(what_changed(*sides))}</span>'
-            table.object = table_html(sides, uniform)
-            status.object = (f'<span class="samplab-status samplab-done" data-request="{mine}">'
-                             f'done: {html.escape(request["scene"])}, '
-                             f'{request["resolution"]} px wide, seed {request["seed"]}</span>')
-
+            self._apply(mine, request, sides, uniform)
         # Bokeh models change only under the document's lock: on the next tick of a served
         # page, at once in a notebook
         if doc is not None and doc.session_context is not None:
@@ -260,13 +284,15 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
         else:
             apply()
 
-    for widget in widgets:
-        widget.param.watch(update, "value")
-    header = pn.pane.HTML("<h2 style='margin:0'>samplab explore</h2>", height=30)
-    controls = pn.Row(*widgets, sizing_mode="stretch_width")
-    pictures = pn.Row(left.layout(), pn.Spacer(width=20), right.layout())
-    layout = pn.Column(header, controls, pn.Row(table, pn.Column(changed, status)), pictures,
-                       sizing_mode="stretch_width")
-    pn.state.onload(update)
-    layout._samplab_update = update        # for notebooks and tests: run one update now
-    return layout
+    def _apply(self, mine, request, sides, uniform):
+        if self.latest != mine:
+            return
+        span = max(float(np.abs(s.error).max()) for s in sides) or 1.0
+        self.left.error_mapper.update(low=-span, high=span)
+        for column, side in zip((self.left, self.right), sides):
+            column.show(side)
+        self.changed.object = f'<span class="samplab-changed">{html.escape(what_changed(*sides))}</span>'
+        self.table.object = table_html(sides, uniform)
+        self.status.object = (f'<span class="samplab-status samplab-done" data-request="{mine}">'
+                              f'done: {html.escape(request["scene"])}, '
+                              f'{request["resolution"]} px wide, seed {request["seed"]}</span>')
