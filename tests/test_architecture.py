@@ -1,5 +1,6 @@
 """The layering rules of docs/architecture.md, checked on the source: no import cycles,
-no package importing another's private module, no module over 400 lines."""
+no package importing another's private module, no module over 400 lines, no function in
+raytrace or analysis above cyclomatic complexity 15, none taking more than 16 parameters."""
 
 import ast
 from pathlib import Path
@@ -123,3 +124,59 @@ def test_the_library_never_imports_the_command_line():
 @pytest.mark.parametrize("name,path", sorted(modules().items()))
 def test_no_module_over_400_lines(name, path):
     assert len(path.read_text().splitlines()) <= 400, name
+
+
+# decision points as radon counts them (McCabe): each if, elif, for, while, except,
+# with-less assert, ternary, comprehension 'for' and 'if', match case, and each extra
+# operand of 'and' / 'or'; a nested function's own points count in its own total
+_BRANCHES = (ast.If, ast.IfExp, ast.For, ast.AsyncFor, ast.While, ast.ExceptHandler, ast.Assert,
+             ast.match_case)
+_FUNCTIONS = (ast.FunctionDef, ast.AsyncFunctionDef)
+
+
+def complexity(function):
+    """McCabe's cyclomatic complexity of ``function`` (an ast node), nested functions
+    and classes left to their own count."""
+    total, todo = 1, list(ast.iter_child_nodes(function))
+    while todo:
+        node = todo.pop()
+        if isinstance(node, (*_FUNCTIONS, ast.Lambda, ast.ClassDef)):
+            continue
+        if isinstance(node, _BRANCHES):
+            total += 1
+        elif isinstance(node, ast.BoolOp):
+            total += len(node.values) - 1
+        elif isinstance(node, ast.comprehension):
+            total += 1 + len(node.ifs)
+        todo.extend(ast.iter_child_nodes(node))
+    return total
+
+
+def functions(packages):
+    for package in packages:
+        for path in sorted((ROOT / package).rglob("*.py")):
+            for node in ast.walk(ast.parse(path.read_text())):
+                if isinstance(node, _FUNCTIONS):
+                    yield f"{path.relative_to(ROOT)}:{node.lineno} {node.name}", node
+
+
+def test_the_complexity_counter_counts_branches():
+    source = "def f(a, b):\n    if a and b:\n        return [x for x in a if x]\n    while b:\n        b -= 1\n"
+    assert complexity(ast.parse(source).body[0]) == 6
+
+
+def test_no_function_in_raytrace_or_analysis_above_complexity_15():
+    # samplers' compiled kernels (dart throwing, the screen samplers' and the Bose
+    # array's inner loops) keep their branches in one loop for speed
+    worst = sorted(((complexity(node), where) for where, node in functions(("raytrace", "analysis"))),
+                   reverse=True)[:3]
+    assert worst[0][0] <= 15, worst
+
+
+def test_no_library_function_takes_more_than_16_parameters():
+    def count(node):
+        a = node.args
+        return (len(a.posonlyargs) + len(a.args) + len(a.kwonlyargs) + bool(a.vararg)
+                + bool(a.kwarg))
+    worst = max((count(node), where) for where, node in functions(PACKAGES))
+    assert worst[0] <= 16, worst
