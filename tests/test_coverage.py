@@ -223,6 +223,15 @@ def test_samplab_coverage_writes_the_chart_and_the_curves(tmp_path):
     assert "| jittered |" in out.stdout and "R=4" in out.stdout
 
 
+def test_samplab_coverage_format_json_prints_the_curves_as_strict_json(tmp_path):
+    out = _samplab("coverage", "--samplers", "jittered", "--per-interval", "2,4",
+                   "--intervals", "20", "-n", "16", "--only", "integrand", "--no-controls",
+                   "-o", str(tmp_path / "c.png"), "--format", "json")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout, parse_constant=lambda name: pytest.fail(f"{name} in JSON"))
+    assert data["per_interval"] == [2, 4] and set(data["integrand"]["curves"]) == {"jittered"}
+
+
 @pytest.mark.parametrize("argv, message", [
     (["--per-interval", "1,4"], "per_interval"),
     (["--per-interval", "4", "--trials", "2"], "trials must be at least the largest R"),

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, add_n, add_progress, add_samplers,
+from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, add_format, add_n, add_progress, add_samplers,
                        add_scene, add_seed, add_spp, add_trials, check_suffix, chosen_scene,
                        ints, names)
 from .._io import dumps
@@ -43,6 +43,7 @@ def add_commands(commands):
     add_progress(cov)
     cov.add_argument("-o", "--output", required=True, help=FIGURE_HELP)
     cov.add_argument("--data", default=None, help="also write the curves (.json)")
+    add_format(cov, ("markdown", "json"))
     cov.set_defaults(run=run_coverage)
 
 
@@ -67,7 +68,7 @@ def run_coverage(args):
     if args.data:
         with atomic_open(args.data, option="--data") as handle:
             handle.write(dumps(result, indent=1))
-    print(to_markdown(result))
+    print(dumps(result) if args.format == "json" else to_markdown(result))
     return 0
 
 
