@@ -88,18 +88,19 @@ def timing_record(engine):
 
 
 def steady_seconds(run, *, min_seconds=MIN_SECONDS, max_repeats=MAX_REPEATS, min_repeats=1,
-                   statistic=statistics.median):
+                   statistic=statistics.median, clock=time.perf_counter):
     """Time ``run()`` in steady state: called at least ``min_repeats`` times and until
     ``min_seconds`` are timed or ``max_repeats`` calls are made; returns (the first
     call's result, ``statistic`` of the calls' seconds, the number of calls). Warm
-    ``run`` up before: one-time loads and caches are not a per-call cost."""
-    start = time.perf_counter()
+    ``run`` up before: one-time loads and caches are not a per-call cost. ``clock``
+    reads seconds (a fake one in the tests)."""
+    start = clock()
     result = run()
-    times = [time.perf_counter() - start]
+    times = [clock() - start]
     while len(times) < max_repeats and (len(times) < min_repeats or sum(times) < min_seconds):
-        start = time.perf_counter()
+        start = clock()
         run()
-        times.append(time.perf_counter() - start)
+        times.append(clock() - start)
     return result, statistic(times), len(times)
 
 

@@ -390,5 +390,5 @@ def prefer_compiled(rays):
 
         scene = load_scene("checker-front")
         one = dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=(1, 1)))
-        render(one, "uniform", 1, rng=0, workers=1, engine="numba")
+        render(one, spp=1, rng=0, workers=1, engine="numba")    # render()'s own sampler
     return "numba"

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from samplers import resolve, stratified_groups
+from samplers import group_samplers, resolve, stratified_groups
 
 
 def sample_groups(scene) -> tuple[int, ...]:
@@ -59,8 +59,3 @@ def camera_samples(scene, sampler, spp, strategy, gen, pixels, where=None, scree
     return stratified_groups(spp, groups, sampler=group_samplers(sampler, groups), rng=gen,
                              pairing=pairing, batch=pixels)
 
-
-def group_samplers(sampler, groups):
-    """One `samplers.SamplerInfo` per group; a 2D-only sampler (nqueens, multijitter,
-    cmj) draws the 1D time group as 1D jittered, which is also its own 1D projection."""
-    return [sampler if sampler.takes_dim(g) else resolve("jittered") for g in groups]

@@ -17,7 +17,7 @@ samples from as pure functions of their index.
 
 from ._disk import DISK_MAPS, concentric_map, disk_map, naive_map, polar_map
 from ._factor import balanced_factors
-from ._groups import PAIRINGS, padding_draws, random_orders, stratified_groups
+from ._groups import GROUP_FALLBACK, PAIRINGS, group_samplers, padding_draws, random_orders, stratified_groups
 from ._integers import fair_integers, modulo_counts
 from .families.lattice import (fibonacci_index, generating_vector, kronecker_alpha, kronecker_table,
                                lattice_table)
@@ -26,7 +26,7 @@ from .families.oa import bose_array
 from .families.owen import nested_uniform_scramble
 from ._registry import SamplerInfo, get, info, names, register, resolve, unregister
 from ._builtin import *  # noqa: F403  (registers the built-in samplers; their functions)
-from ._builtin import __all__ as _samplers
+from ._builtin import REFERENCE_SAMPLER, __all__ as _samplers
 from ._check_form import check_form, check_pattern
 from ._source import CompiledForm, check_points
 from ._pattern import NO_TABLES, StreamPattern
@@ -36,12 +36,12 @@ from .families.bluenoise import void_and_cluster
 from ._validate import ONE_MINUS, as_generator, available_memory, check_batch, check_int, check_memory
 
 __all__ = sorted([
-    "CompiledForm", "DISK_MAPS", "NO_TABLES", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "StreamPattern",
+    "CompiledForm", "DISK_MAPS", "GROUP_FALLBACK", "NO_TABLES", "ONE_MINUS", "PAIRINGS", "SamplerInfo", "StreamPattern",
     "as_generator", "available_memory", "balanced_factors", "bose_array", "bounded", "check_batch",
     "check_form", "check_int", "check_memory", "check_pattern", "check_points", "concentric_map",
     "disk_map", "fair_integers", "fibonacci_index", "fisher_yates", "generating_vector", "get",
     "info", "key_words", "kronecker_alpha", "kronecker_table", "lattice_table", "modulo_counts",
     "naive_map", "names", "nested_uniform_scramble", "nqueens_base", "padding_draws", "philox4x32", "polar_map",
-    "random_orders", "register", "resolve", "stratified_groups", "stream_uniforms", "stream_words",
+    "REFERENCE_SAMPLER", "group_samplers", "random_orders", "register", "resolve", "stratified_groups", "stream_uniforms", "stream_words",
     "unregister", "void_and_cluster", "word_uniforms", *_samplers,
 ])

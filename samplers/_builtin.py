@@ -29,6 +29,11 @@ from .families.zsobol import (ZSOBOL_FORM, ZSOBOL_JOINT_FORM, ZSOBOL_PLAIN_FORM,
 #: imports them from here: a new built-in is its family module and its lines here)
 __all__ = ["cmj", "dithered", "faure", "grid4d", "halton", "jittered", "kronecker", "lattice", "multijitter", "nqueens", "nrooks", "oa", "oa_jittered", "pmj02", "poisson", "sobol", "sobol_owen", "uniform", "zsobol", "zsobol_joint", "zsobol_plain"]
 
+#: the sampler an exact reference's estimate draws, one pattern over every dimension
+#: (`raytrace.reference` where no closed form exists): unbiased, and its error falls
+#: fastest of the built-ins on the edges and smooth shading a scene has
+REFERENCE_SAMPLER = "sobol-owen"
+
 _NET = {"latin": "power-of-two", "t_value": 0, "progressive": True, "rmse_class": "net"}
 _JITTERED = {"rmse_class": "stratified", "grid": "balanced"}
 _SCREEN_NET = {"latin": "power-of-two", "t_value": 0, "randomization": "owen"}

@@ -9,6 +9,16 @@ from ._registry import resolve
 from ._validate import as_generator, check_batch, check_int
 
 PAIRINGS = ("shuffled", "identity")
+#: the sampler that draws a group of dimensions a sampler does not take: a 2D-only
+#: sampler (nqueens, multijitter, cmj, pmj02) draws a render's 1D time group as 1D
+#: jittered, which is also each one's own 1D projection (one point per 1/n interval)
+GROUP_FALLBACK = "jittered"
+
+
+def group_samplers(sampler, groups):
+    """One `SamplerInfo` per group of dimensions ``groups``: ``sampler`` (a `SamplerInfo`)
+    where it takes the group's dimension, else `GROUP_FALLBACK`."""
+    return [sampler if sampler.takes_dim(g) else resolve(GROUP_FALLBACK) for g in groups]
 
 
 def random_orders(gen, count, n, *, compiled=False):

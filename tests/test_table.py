@@ -373,7 +373,7 @@ def test_the_table_and_pareto_commands_take_engine_and_print_it(tmp_path):
     assert "on engine numpy (numpy arrays) for every row" in out.stdout.splitlines()[0]
 
 
-def test_a_render_is_timed_until_enough_time_is_measured(monkeypatch):
+def test_a_render_is_timed_until_enough_time_is_measured():
     """`steady_seconds` on a fake clock: repeats until MIN_SECONDS are timed, at most
     MAX_REPEATS, at least ``min_repeats``."""
     import analysis.timing as timing
@@ -381,16 +381,16 @@ def test_a_render_is_timed_until_enough_time_is_measured(monkeypatch):
     def clock(step):
         now = [0.0]
 
-        def perf_counter():
+        def read():
             now[0] += step                  # a render measures one step
             return now[0]
-        return perf_counter
+        return read
     calls = []
     for step, expected in ((0.001, 10), (0.00001, timing.MAX_REPEATS), (0.5, 1)):
-        monkeypatch.setattr(timing.time, "perf_counter", clock(step))
         calls.clear()
-        result, seconds, count = timing.steady_seconds(lambda: calls.append(1) or "first")
+        result, seconds, count = timing.steady_seconds(lambda: calls.append(1) or "first",
+                                                       clock=clock(step))
         assert (result, count, len(calls)) == ("first", expected, expected)
         assert seconds == pytest.approx(step)
-    monkeypatch.setattr(timing.time, "perf_counter", clock(0.5))
-    assert timing.steady_seconds(lambda: None, min_repeats=5, statistic=min)[2] == 5
+    assert timing.steady_seconds(lambda: None, min_repeats=5, statistic=min,
+                                 clock=clock(0.5))[2] == 5

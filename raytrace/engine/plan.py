@@ -30,9 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from samplers import StreamPattern, check_points, fisher_yates, padding_draws, stream_words
-
-from ..samples import group_samplers
+from samplers import (StreamPattern, check_points, fisher_yates, group_samplers, padding_draws,
+                      stream_words)
 
 #: the engine's purpose: the padding permutations' draws (words 1: lens, 2: time)
 PURPOSE_PADDING = 1

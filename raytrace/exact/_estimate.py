@@ -26,7 +26,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from samplers import as_generator, check_int
+from samplers import REFERENCE_SAMPLER, as_generator, check_int
 
 from ..geometry import clip_convex, polygon_area
 from ._result import Reference
@@ -80,10 +80,10 @@ def estimate(scene, *, spp=256, scrambles=8, rng=0, progress=None):
             bar.update()
             pixels = np.arange(start, min(start + CHUNK_PIXELS, P))
             twin = copy.deepcopy(gen)           # the same samples for the id pass
-            values = trace_pixels(scene, camera, world, pixels, "sobol-owen", spp, "joint", gen)
+            values = trace_pixels(scene, camera, world, pixels, REFERENCE_SAMPLER, spp, "joint", gen)
             means[s, pixels] = values.mean(axis=1)
             if rectangles:
-                hit = trace_pixels(scene, camera, ids, pixels, "sobol-owen", spp, "joint", twin)
+                hit = trace_pixels(scene, camera, ids, pixels, REFERENCE_SAMPLER, spp, "joint", twin)
                 hit = hit.astype(np.int64)
                 for index in np.unique(hit):
                     seen[pixels, index] |= (hit == index).any(axis=1)
