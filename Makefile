@@ -87,8 +87,9 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/pointset.py
 	$(BIN)/python benchmarks/tour.py
 	$(BIN)/python benchmarks/explore.py
+	$(BIN)/python benchmarks/startup.py
 
-# samplab against Mitsuba 3 (issue 7), in its own environment; not part of `make test`.
+# samplab against Mitsuba 3, in its own environment; not part of `make test`.
 # drjit's LLVM backend needs LLVM 19 (14 is refused as too old, 15 crashes on the first
 # kernel) and keeps its kernel cache under $$HOME, here inside build/.
 bench-peers: $(PEERS)/.installed

@@ -14,7 +14,7 @@ alternating which tree goes first, so that both see the same machine:
   strategy joint) at 16 and 256 spp; best of 3 renders per round, 3 rounds, best over
   the rounds.
 
-Run, for example, against the commit before issue 26:
+Run, for example, against an earlier commit:
     git worktree add /tmp/before 6ead29a
     python benchmarks/before_after.py /tmp/before        # the after tree: this checkout
 """

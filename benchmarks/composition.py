@@ -1,4 +1,4 @@
-"""How to compose a generic numba loop with a per-sampler compiled pattern (issue 37).
+"""How to compose a generic numba loop with a per-sampler compiled pattern.
 
 The redesign wants each sampler to own a compiled per-pixel pattern function (it writes
 a pixel's sample points from counter-based random words) in its own module, and the
@@ -364,7 +364,7 @@ def main():
     args = parser.parse_args()
     started = time.perf_counter()
     cpu = load_local("peers").cpu_name()
-    print("# composition of a generic numba loop with a per-sampler pattern (issue 37)")
+    print("# composition of a generic numba loop with a per-sampler pattern")
     print(f"# {cpu}, {os.cpu_count()} cores, numba {numba_version()}, Python "
           f"{sys.version.split()[0]}; {WIDTH * HEIGHT:,} pixels x {SPP} samples")
     root = tempfile.mkdtemp(prefix="samplab-composition-")

@@ -8,7 +8,7 @@
   of the bound each reaches: (mul and add operations a ray needs) x (time per
   operation at the bound) / (measured time per ray);
 - draws: what one Philox4x32-10 call (the four uniforms of a ray, drawn inside the
-  kernel since issue 26) costs.
+  kernel) costs.
 Run:
     python benchmarks/kernel.py
 """

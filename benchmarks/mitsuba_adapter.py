@@ -1,4 +1,4 @@
-"""samplab scenes as Mitsuba 3 scene dictionaries (the issue 7 comparison).
+"""samplab scenes as Mitsuba 3 scene dictionaries (the like-for-like comparison of benchmarks/peers.py).
 
 `scene_dict` is pure Python and numpy, so its geometry is tested without Mitsuba
 (tests/test_mitsuba_adapter.py); `load` turns the result into a Mitsuba scene, with

@@ -13,7 +13,7 @@
 - `samplab analyse` of 65,536 sobol-owen points and `samplab discrepancy sobol
   --n 65536 --trials 2`: wall time and peak memory of each command (targets < 15 s,
   < 500 MB);
-- sobol-owen and pmj02, 65,536 points (UTK's pmj02: 138 s, 1.1 GB, issue 9);
+- sobol-owen and pmj02, 65,536 points (UTK's pmj02: 138 s, 1.1 GB);
 - PSA's effective Nyquist and oscillation of 4096 points (periodogram to 6 sqrt(N)).
 Run:
     python benchmarks/pointset.py
@@ -151,7 +151,7 @@ def measured(args):
 
 
 def commands():
-    """The two commands of issue 24 at 65,536 points, as a user runs them."""
+    """The two point-set commands (samples, analyse) at 65,536 points, as a user runs them."""
     samplab = [sys.executable, "-m", "analysis.cli"]
     with tempfile.TemporaryDirectory() as folder:
         path = os.path.join(folder, "p.npy")

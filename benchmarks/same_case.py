@@ -1,4 +1,4 @@
-"""One case, every place that times it: checker-tilted, uniform, 16 spp (issue 36).
+"""One case, every place that times it: checker-tilted, uniform, 16 spp.
 
 `make demo` (`samplab demo`), the tutorial's table, `samplab table`, `samplab pareto`,
 the explorer's row (`compute_side`, after the kernels `serve` loads) and notebook 04's
@@ -7,7 +7,7 @@ start it, and prints its ms a render and the engine it names (``-`` where the ou
 names none).
 
 Measured 2026-12-24 (AMD EPYC, 2 cores shared with other jobs, load ~3), ms a render:
-before issue 36 item 4 (each table let 'auto' pick from its total rays, unnamed): demo
+before each table named one engine (each table let 'auto' pick from its total rays): demo
 0.28, tutorial 7.67, table 13.92, pareto 0.28, explorer 0.28, notebook 0.29; after (one
 engine a table, named, steady-state medians): 0.28-0.30, 0.28, 0.28-0.38, 0.29-0.36,
 0.28, 0.27, every one on numba.

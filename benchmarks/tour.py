@@ -1,10 +1,10 @@
 """Time every command of the README's tour and of docs/tutorial.md, read from the files
-themselves (issue 25: every one within 20 s on the project's 2-core machine).
+themselves (every one within 20 s on the project's 2-core machine).
 
 Each runs as written, in order, in one empty temporary folder: every file a command
 reads, an earlier line made (``samplab scenes --show NAME > my-scene.toml``, ``samplab
 sweep --example > my-sweep.toml``), from the installed package alone, as a wheel user
-would (issue 36: the tour had read the repository's docs/scenes and raytrace/scenes).
+would (the tour once read the repository's docs/scenes and raytrace/scenes).
 tests/test_tour.py runs the same list and fails on a non-zero exit; this prints each
 command's seconds.
 
