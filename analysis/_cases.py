@@ -6,14 +6,19 @@ from __future__ import annotations
 
 import numpy as np
 
+import raytrace
+import samplers
+import samplers as samplers_pkg
+from raytrace import camera_samples, render_memory
+from raytrace.adaptive import check_four_corners, check_variance_adaptive
+from samplers import available_memory, check_memory
+
 #: the adaptive rows a table takes (adaptive=), by the samplers' names in raytrace.adaptive
 ADAPTIVE = {"four-corners": "four-corners", "variance": "variance-adaptive"}
 
 
 def check_case(scene, sampler, spp, strategy):
     """Raise ValueError (naming sampler, spp and strategy) if the case cannot run."""
-    from raytrace import camera_samples
-
     try:
         camera_samples(scene, sampler, spp, strategy, np.random.default_rng(0), 1)
     except ValueError as exc:
@@ -23,8 +28,6 @@ def check_case(scene, sampler, spp, strategy):
 
 def _check_adaptive(scene, name, budget):
     """Raise before any work if an adaptive row cannot run on this scene and budget."""
-    from raytrace.adaptive import check_four_corners, check_variance_adaptive
-
     if name == "four-corners":
         check_four_corners(scene, budget)
     else:
@@ -34,8 +37,6 @@ def _check_adaptive(scene, name, budget):
 def applicable_samplers(scene, spps, strategy, left_out=None):
     """Registered samplers (but the serial ones) that can run every asked case; the others
     go into ``left_out`` (a list, if given) as ``{"sampler", "reason"}``."""
-    import samplers
-
     names = []
     for name in samplers.names():
         if samplers.info(name).serial:          # only when asked for by name
@@ -57,9 +58,6 @@ def applicable_samplers(scene, spps, strategy, left_out=None):
 def _check_table_memory(scene, cases, trials, workers):
     """ValueError before any work when the renders in flight and the kept images will not
     fit (a table at 10**8 spp died after 78 s in a worker the kernel had killed)."""
-    from raytrace import render_memory
-    from samplers import available_memory, check_memory
-
     columns, rows = scene.camera.resolution
     largest = max(spp for _, spp, _ in cases)
     # every trial's image is kept, then stacked per case (a second copy of one case)
@@ -76,8 +74,6 @@ def _check_table_memory(scene, cases, trials, workers):
 def _check_lists(spps, strategies, samplers):
     """ValueError for no count, a duplicate count, strategy or sampler (duplicate
     rows), or an unknown strategy."""
-    import raytrace
-
     if not spps:
         raise ValueError("spp must name at least one sample count")
     for what, values in (("spp", spps), ("strategies", list(strategies)),
@@ -94,8 +90,6 @@ def _check_lists(spps, strategies, samplers):
 def _table_samplers(scene, samplers, spps, strategies, left_out):
     """The rows' samplers: those named (each resolved: an unknown name is an error), or
     every one that applies (the others into ``left_out``, with the reason)."""
-    import samplers as samplers_pkg
-
     if samplers is None:
         names = applicable_samplers(scene, spps, strategies[0], left_out)
     else:

@@ -19,6 +19,7 @@ interrupted command can say which files exist.
 from __future__ import annotations
 
 import contextlib
+import math
 import os
 import shutil
 import stat
@@ -189,9 +190,7 @@ def write_text(path, text, option="-o"):
 def _plain(value):
     """``value`` with NaN and infinities as None and numpy scalars and arrays as plain
     Python numbers and lists (strict JSON: RFC 8259 has no NaN)."""
-    import math
-
-    import numpy as np
+    import numpy as np  # on use: the CLI imports _io before it parses
 
     if isinstance(value, dict):
         return {str(k): _plain(v) for k, v in value.items()}
@@ -208,6 +207,6 @@ def _plain(value):
 
 def dumps(value, indent=None):
     """JSON text any strict parser reads: NaN and infinities written as null."""
-    import json
+    import json  # here, not above: the CLI imports _io before it parses (1 ms)
 
     return json.dumps(_plain(value), indent=indent, allow_nan=False)

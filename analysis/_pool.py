@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import contextlib
 import multiprocessing
+import os
 import signal
+import sys
 
 
 def _quiet_worker():
@@ -28,9 +30,6 @@ def pool_size(workers, tasks):
     explicit request gives, one line on stderr says so; a default (the cores) capped at
     fewer tasks is not worth a line.
     """
-    import os
-    import sys
-
     cores = os.cpu_count() or 1
     size = max(1, min(workers, tasks, cores))
     if size < workers and workers > cores:

@@ -12,7 +12,7 @@ def progress_bar(total, enabled=None, label=""):
     True or False force it. Nothing is drawn in the first half second, so quick runs
     stay silent.
     """
-    from tqdm import tqdm
+    from tqdm import tqdm  # on use (25 ms): the CLI imports this before it parses
 
     return tqdm(total=total, desc=label, file=sys.stderr, delay=0.5, leave=False,
                 disable=None if enabled is None else not enabled, dynamic_ncols=True)

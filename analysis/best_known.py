@@ -17,6 +17,10 @@ import math
 
 import numpy as np
 
+from samplers import check_int
+
+from .discrepancy import star_discrepancy_2d
+
 CDKP_2023 = ("F. Clement, C. Doerr, K. Klamroth, L. Paquete, \"Constructing optimal "
              "L-infinity star discrepancy sets\", arXiv:2311.17463 (2023)")
 # the 4-decimal values of the paper's 2D optima as reproduced in the README of
@@ -57,8 +61,6 @@ def best_known_star(n):
     >>> best_known_star(1)["value"], best_known_star(21), best_known_star(100)["optimal"]
     (0.618, None, False)
     """
-    from samplers import check_int
-
     n = check_int(n, "n")
     if n in OPTIMAL_STAR_2D:
         return {"n": n, "value": OPTIMAL_STAR_2D[n], "optimal": True, "digits": DIGITS,
@@ -94,8 +96,6 @@ def compare_star(star, n):
 def star_ratio(points):
     """The exact star discrepancy of a 2D set compared with the best known for its size
     (`compare_star`)."""
-    from .discrepancy import star_discrepancy_2d
-
     p = np.asarray(points, dtype=np.float64)
     if p.ndim != 2 or p.shape[1] != 2:
         raise ValueError(f"points must be (n, 2) for the best-known comparison, got {p.shape}")
@@ -122,7 +122,7 @@ def _solve_order(order, n, starts, gen):
     """The lowest D* found for points with x ranks 0..n-1 and y ranks ``order``: SLSQP
     on (x, y, D), minimising D under ``count/n - x_i y_j <= D`` (closed boxes) and
     ``a b - count/n <= D`` (open boxes), from ``starts`` random feasible orders."""
-    from scipy.optimize import minimize
+    from scipy.optimize import minimize  # on use: scipy.optimize costs 0.3 s
 
     closed, opened = _box_constraints(order, n)
     inverse = np.argsort(order)                 # the point with y rank k
@@ -200,10 +200,6 @@ def optimal_star_set(n, *, starts=8, rng=None):
     >>> round(star, 6), round((math.sqrt(5) - 1) / 2, 6)
     (0.618034, 0.618034)
     """
-    from samplers import check_int
-
-    from .discrepancy import star_discrepancy_2d
-
     n = check_int(n, "n")
     if n > OPTIMISER_MAX_N:
         raise ValueError(f"n must be at most {OPTIMISER_MAX_N} for this exhaustive optimiser "

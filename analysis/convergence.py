@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 from scipy import stats
 
-from .intervals import grouped
+import raytrace
+import samplers
+from samplers import check_int
+
+from ._progress import progress_bar
+from .integrands import get_integrand
+from .intervals import grouped, interval_coverage
 
 PAD_SUFFIX = "+pad"
 DEFAULT_COUNTS = tuple(2**k for k in range(4, 13))      # 16 .. 4096: powers of two for Sobol
@@ -18,8 +24,6 @@ def sampler_for(spec: str, dim: int):
     1D remainder) stratified alone and paired by random permutations
     (`samplers.stratified_groups`), the shuffled 2D x 2D of the lecture.
     """
-    import samplers
-
     if spec.endswith(PAD_SUFFIX):
         name = spec[: -len(PAD_SUFFIX)]
         samplers.info(name)
@@ -97,11 +101,6 @@ def convergence(integrand, sampler_specs, counts=DEFAULT_COUNTS, trials=64, *, r
     .. [2] P. Christensen, A. Kensler, C. Kilpatrick, "Progressive multi-jittered
        sample sequences", Computer Graphics Forum 37(4), 2018.
     """
-    from samplers import check_int
-
-    from ._progress import progress_bar
-    from .integrands import get_integrand
-
     integrand = get_integrand(integrand) if isinstance(integrand, str) else integrand
     trials = check_int(trials, "trials", minimum=2)
     replicates = min(8, trials) if replicates is None else check_int(replicates, "replicates",
@@ -136,8 +135,6 @@ def _coverage(replicate_sets, truth, seed):
     """The coverage columns of one curve: per count, the fraction of columns of
     ``replicate_sets[i]`` (R, ...) whose interval holds ``truth``; the bootstrap draws
     from a child of ``seed``, the curve's last `SeedSequence`."""
-    from .intervals import interval_coverage
-
     gen = np.random.default_rng(seed.spawn(1)[0])
     per = [interval_coverage(x, truth, rng=gen) for x in replicate_sets]
     return {"t_coverage": [c["t"] for c in per],
@@ -169,8 +166,6 @@ DEFAULT_SCENE_COUNTS = (4, 16, 64, 256)
 
 def _scene_spec(spec, strategy="shuffled"):
     """``NAME`` (shuffled: padded), ``NAME+joint`` or ``NAME+identity``."""
-    import samplers
-
     if spec.endswith(PAD_SUFFIX):
         name = spec[: -len(PAD_SUFFIX)]
         raise ValueError(f"sampler {spec!r}: +pad is for integrands; a scene pads its pixel, lens "
@@ -205,14 +200,9 @@ def scene_convergence(scene, sampler_specs, counts=DEFAULT_SCENE_COUNTS, trials=
         ``"reference_bound"`` in place of the integrand; the coverage columns count
         pixels (each pixel's ``trials`` renders are its replicates).
     """
-    import raytrace
-    from samplers import check_int
-
     scene = raytrace.load_scene(scene)
     trials = check_int(trials, "trials", minimum=2)
     counts = [check_int(c, "counts[i]") for c in counts]
-    from ._progress import progress_bar
-
     if strategy not in raytrace.STRATEGIES:
         raise ValueError(f"strategy must be one of {raytrace.STRATEGIES}, got {strategy!r}")
     specs = [(spec, *_scene_spec(spec, strategy)) for spec in sampler_specs]

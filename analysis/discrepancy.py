@@ -7,6 +7,9 @@ import math
 
 import numpy as np
 
+from ._discrepancy_kernels import (abs_difference_pair_sums, abs_product_pair_sum,
+                                   min_product_sum_2d, star_kinetic)
+
 # samplab name -> scipy.stats.qmc.discrepancy method
 L2_METHODS = {"l2-star": "L2-star", "centered": "CD", "wrap-around": "WD", "mixture": "MD"}
 
@@ -81,7 +84,7 @@ def l2_discrepancy(points, method="l2-star"):
 def _scipy_discrepancy(points, method):
     """scipy's O(n^2 d) pairwise sum; scipy.stats is imported here, not with the module:
     it takes a second or two, which the O(n log n) forms for d <= 2 do not need."""
-    from scipy.stats import qmc
+    from scipy.stats import qmc  # on use: scipy.stats costs 0.7 s to import
 
     return float(qmc.discrepancy(points, method=method))
 
@@ -139,8 +142,6 @@ def centred_family_discrepancy(points, method):
     >>> round(centred_family_discrepancy([[0.25], [0.75]], "WD"), 6)
     0.041667
     """
-    from ._discrepancy_kernels import abs_difference_pair_sums, abs_product_pair_sum
-
     if method not in _CLOSED_FORMS:
         raise ValueError(f"method must be one of {list(_CLOSED_FORMS)}, got {method!r}")
     form = _CLOSED_FORMS[method]
@@ -237,8 +238,6 @@ def star_discrepancy_2d(points):
     >>> star_discrepancy_2d([[0.0, 0.0], [0.5, 0.5]])
     0.75
     """
-    from ._discrepancy_kernels import star_kinetic
-
     xs, ys, x_rank, y_rank, n = _star_inputs(points)
     return float(star_kinetic(xs, ys, x_rank, y_rank, n) / n)
 
@@ -277,8 +276,6 @@ def l2_star_discrepancy(points):
     n, d = p.shape
     if d > 2:
         return _scipy_discrepancy(p, "L2-star")
-    from ._discrepancy_kernels import min_product_sum_2d
-
     u = 1.0 - p
     if d == 1:
         u = np.concatenate([u, np.ones((n, 1))], axis=1)    # min(1, 1) = 1

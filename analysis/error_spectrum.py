@@ -14,6 +14,12 @@ from __future__ import annotations
 
 import numpy as np
 
+import samplers
+from raytrace import load_scene, reference, render
+
+from ._progress import progress_bar
+from .results import Column, Report, table
+
 LOW_FREQUENCY = 0.125          # a quarter of the pixel Nyquist frequency, cycles per pixel
 BLURS = (1.0, 2.0)
 
@@ -61,18 +67,13 @@ def error_spectrum(scene, sampler_names, spp, trials=8, *, rng=None, strategy="s
     mean is the low-frequency power of the mean spectrum). A screen sampler (zsobol)
     always draws jointly, the others with ``strategy``. ``workers`` threads render each
     image; ``progress`` draws a bar on stderr (None: only on a terminal)."""
-    from scipy.ndimage import gaussian_filter
-
-    import samplers
-    from raytrace import load_scene, reference, render
+    from scipy.ndimage import gaussian_filter  # on use: scipy.ndimage costs 0.2 s
 
     scene = load_scene(scene)
     trials = samplers.check_int(trials, "trials")
     spp = samplers.check_int(spp, "spp")
     for name in sampler_names:
         samplers.info(name)
-    from ._progress import progress_bar
-
     ref = reference(scene)
     root = rng if isinstance(rng, np.random.SeedSequence) else np.random.SeedSequence(rng)
     bar = progress_bar(len(sampler_names) * trials, progress, label="samplab error-spectrum")
@@ -102,3 +103,26 @@ def error_spectrum(scene, sampler_names, spp, trials=8, *, rng=None, strategy="s
             "strategy": used}
     bar.close()
     return out
+
+
+def error_spectrum_report(result):
+    """`error_spectrum`'s result as a `Report` (`analysis.results.render`)."""
+    title = (f"Reference: {result['reference']} (exact: {result['reference_exact']}). "
+             "Low-frequency power: the mean of the normalised error spectrum below a quarter "
+             "of the pixel Nyquist frequency (independent pixels: 1), with its standard "
+             "error over the renders.")
+    rows = [{"sampler": name, "strategy": v["strategy"], "rmse": v["rmse"],
+             "rmse_blur_1": v["rmse_blur"]["1"], "rmse_blur_2": v["rmse_blur"]["2"],
+             "low_frequency_power": v["low_frequency_power"],
+             "low_frequency_power_se": v["low_frequency_power_se"],
+             "low_power_text": f"{v['low_frequency_power']:.3f} +- {v['low_frequency_power_se']:.3f}"}
+            for name, v in result["samplers"].items()]
+    columns = [Column("sampler"), Column("strategy"), Column("rmse", "RMSE", ".5f"),
+               Column("rmse_blur_1", "RMSE after blur 1 px", ".5f"),
+               Column("rmse_blur_2", "after blur 2 px", ".5f"),
+               Column("low_power_text", "low-frequency power", csv=False),
+               Column("low_frequency_power", shown=False),
+               Column("low_frequency_power_se", shown=False)]
+    heading = (f"Error across the screen: {result['scene']}, {result['spp']} spp, "
+               f"{result['trials']} renders")
+    return Report((table(columns, rows, title),), data=result, heading=heading)

@@ -17,7 +17,14 @@ from __future__ import annotations
 
 import numpy as np
 
+import samplers
+
+from ._progress import progress_bar
+from .convergence import convergence
 from .fourier import FOURIER_INTEGRANDS, coefficients, energy
+from .integrands import get_integrand
+from .results import Column, Report, table
+from .spectrum import periodogram, radial_average
 
 
 def _variance_with_se(values):
@@ -39,8 +46,6 @@ def predicted_variance(patterns, power_f, beyond):
     ``beyond`` / n, valid if the mean power stays below that level beyond K; ``bands``
     are the contributions of the annuli r <= |k| < r + 1, largest first (from the mean
     periodogram of all the patterns)."""
-    from .spectrum import periodogram
-
     count, n, _ = patterns.shape
     k_max = (power_f.shape[0] - 1) // 2
     weight = power_f.copy()
@@ -85,13 +90,6 @@ def explain(integrand, sampler_names, n, *, trials=256, k_max=None, rng=None, pr
     and unshifted estimates). ``progress`` draws a bar on stderr, a step per sampler
     (None: only on a terminal).
     """
-    from ._progress import progress_bar
-
-    import samplers
-
-    from .convergence import convergence
-    from .integrands import get_integrand
-
     if integrand not in FOURIER_INTEGRANDS:
         raise ValueError(f"integrand must be one of {FOURIER_INTEGRANDS}, got {integrand!r}")
     n = samplers.check_int(n, "n")
@@ -148,10 +146,6 @@ def spectral_exponent(name, n, trials=64, rng=0):
     of log mean power on log |k|, rings with zero power left out): 0 for white noise,
     about 2 for jittered (1.7 measured at 1024 points), larger for the step-like spectra
     of scrambled nets (3.0 for sobol-owen)."""
-    import samplers
-
-    from .spectrum import periodogram, radial_average
-
     k_max = max(4, int(np.sqrt(n)))
     patterns = np.asarray(samplers.get(name)(n, 2, rng=rng, batch=trials))
     mean = np.mean([periodogram(p, k_max) for p in patterns], axis=0)
@@ -168,3 +162,53 @@ def predicted_slopes(b, dim=2):
     smooth one), halved for the RMSE."""
     b = max(float(b), 0.0)
     return {"disk": -(1.0 + min(b, 1.0) / dim) / 2.0, "gaussian": -(1.0 + b / dim) / 2.0}
+
+
+def explain_report(result):
+    """`explain`'s result as a `Report`: the variance predicted from the spectrum beside
+    the measured one, and the convergence slopes predicted beside the measured."""
+    title = (f"Predicted: (1/n) sum over 0 < |k|_inf <= {result['k_max']} of P(k) |f^(k)|^2, "
+             f"P the mean periodogram of {result['trials']} patterns, up to the tail bound: what "
+             "frequencies beyond K can add if the mean power stays below its outermost-ring "
+             "maximum (the tail estimate: if it stays at its mean on the ring |k| = K). Measured: "
+             "the variance of the estimate over as many independent "
+             "patterns, each under a random toroidal shift (where the identity is exact), and "
+             "unshifted (the sampler as it is).")
+    variance, slopes = [], []
+    for name, v in result["samplers"].items():
+        low, high = v["predicted_interval"]
+        variance.append({
+            "sampler": name, "predicted_low": low, "predicted_high": high,
+            "predicted_variance_se": v["predicted_variance_se"], "tail_estimate": v["tail_estimate"],
+            "measured_variance": v["measured_variance"], "measured_variance_se": v["measured_variance_se"],
+            "measured_variance_unshifted": v["measured_variance_unshifted"],
+            "measured_variance_unshifted_se": v["measured_variance_unshifted_se"],
+            "predicted_text": f"[{low:.3e}, {high:.3e}] (± {v['predicted_variance_se']:.1e})",
+            "measured_text": f"{v['measured_variance']:.3e} ± {v['measured_variance_se']:.1e}",
+            "unshifted_text": (f"{v['measured_variance_unshifted']:.3e} ± "
+                               f"{v['measured_variance_unshifted_se']:.1e}"),
+            "bands": ", ".join(f"{b['radius'][0]}: {b['variance']:.2e}" for b in v["bands"])})
+        p, m = v["predicted_slopes"], v["measured_slopes"]
+        slopes.append({"sampler": name, "b": v["spectral_exponent"], "disk_predicted": p["disk"],
+                       "disk_measured": m["disk"], "gaussian_predicted": p["gaussian"],
+                       "gaussian_measured": m["gaussian"]})
+    hidden = [Column(k, shown=False) for k in (
+        "predicted_low", "predicted_high", "predicted_variance_se", "measured_variance",
+        "measured_variance_se", "measured_variance_unshifted", "measured_variance_unshifted_se")]
+    first = table([Column("sampler"),
+                   Column("predicted_text", "predicted: [truncated, + tail bound]", csv=False),
+                   Column("tail_estimate", "tail estimate", ".1e"),
+                   Column("measured_text", "measured (shifted)", csv=False),
+                   Column("unshifted_text", "measured (unshifted)", csv=False),
+                   Column("bands", "largest bands, abs(k) in [r, r+1)"), *hidden], variance, title)
+    second = table([Column("sampler"), Column("b", format=".2f"),
+                    Column("disk_predicted", "disk predicted", ".2f"),
+                    Column("disk_measured", "disk measured", ".2f"),
+                    Column("gaussian_predicted", "Gaussian predicted", ".2f"),
+                    Column("gaussian_measured", "Gaussian measured", ".2f")], slopes,
+                   "Convergence predicted from the spectrum's rise P(k) ~ |k|^b at low frequency "
+                   "(Pilleboue et al. 2015, table 1: RMSE slope -(1 + min(b, 1)/2)/2 on an edge, "
+                   "-(1 + b/2)/2 on a smooth integrand) beside the slopes measured at 16 .. 1024 "
+                   "points:")
+    heading = f"Variance of the estimate of `{result['integrand']}` with {result['n']} points"
+    return Report((first, second), data=result, heading=heading)

@@ -9,6 +9,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 
@@ -47,8 +49,6 @@ def read_points(path):
     Every message names the file; points outside [0, 1) (1.0 included) are refused with
     their count and the first of them, as are non-finite values and ragged rows.
     """
-    import os
-
     path = os.fspath(path)
     if os.path.isdir(path):
         raise ValueError(f"{path!r} is a folder; give a point file")

@@ -32,7 +32,7 @@ def _gaussian_1d(k):
     """int_0^1 exp(-x^2 - 2 pi i k x) dx, through the Faddeeva function w (stable for
     every k): with a = i pi k it is sqrt(pi)/2 (w(i a) - exp(-1 - 2 a) w(i (1 + a))),
     the form exp(-pi^2 k^2) sqrt(pi)/2 (erf(1 + a) - erf(a)) takes without overflow."""
-    from scipy.special import wofz
+    from scipy.special import wofz  # on use: scipy.special costs 0.13 s
 
     a = 1j * np.pi * np.asarray(k, dtype=np.float64)
     return (math.sqrt(math.pi) / 2.0) * (wofz(1j * a) - np.exp(-1.0 - 2.0 * a) * wofz(1j * (1.0 + a)))
@@ -89,7 +89,7 @@ def coefficients(name, k_max):
 
 def energy(name):
     """int f^2 over the unit square (= sum of all |f^(k)|^2)."""
-    from scipy.special import erf
+    from scipy.special import erf  # on use: scipy.special costs 0.13 s
 
     if name in ("disk", "triangle", "step"):     # indicators: f^2 = f
         return {"disk": 0.5, "triangle": 0.5, "step": 1.0 / math.pi}[name]

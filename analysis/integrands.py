@@ -132,7 +132,7 @@ _JOHNSON_SU_MEAN = -math.exp(0.5) * math.sinh(1.0)
 
 
 def _normal_sum(points):
-    from scipy.special import ndtri
+    from scipy.special import ndtri  # on use: scipy.special costs 0.13 s
 
     u = points[..., :_LNOT_DIM]
     return ndtri(u).sum(-1) / math.sqrt(_LNOT_DIM)

@@ -15,6 +15,8 @@ import math
 
 import numpy as np
 
+from samplers import check_int
+
 LEVEL = 0.95
 RESAMPLES = 999
 
@@ -114,8 +116,6 @@ def bootstrap_t_interval(estimates, level=LEVEL, *, resamples=RESAMPLES, rng=Non
     >>> bool(low < 4.5 < high)
     True
     """
-    from samplers import check_int
-
     x = _replicates(estimates)
     level = _check_level(level)
     r, shape = x.shape[0], x.shape[1:]
@@ -247,8 +247,6 @@ def grouped(values, replicates):
     >>> grouped(np.arange(7), 3).tolist()
     [[0, 3], [1, 4], [2, 5]]
     """
-    from samplers import check_int
-
     values = np.asarray(values)
     replicates = check_int(replicates, "replicates", minimum=2)
     groups = values.shape[0] // replicates

@@ -6,12 +6,14 @@ import math
 
 import numpy as np
 
+import samplers
+from samplers import as_generator, check_int
+
 # Complex exponentials per chunk of patterns (patterns x points x frequencies).
 _CHUNK_ELEMENTS = 1 << 22
 
 
 def _check_k_max(k_max) -> int:
-    from samplers import check_int
     return check_int(k_max, "k_max", minimum=1)
 
 
@@ -132,9 +134,6 @@ def mean_periodogram(sampler, n, trials, k_max, *, rng=None, dims=(0, 1), dim=No
     >>> p[4, 4], round(float(np.delete(p.ravel(), 40).mean()), 1)
     (np.float64(64.0), 1.0)
     """
-    import samplers
-    from samplers import as_generator, check_int
-
     fn = samplers.resolve(sampler)
     trials, k_max = check_int(trials, "trials"), _check_k_max(k_max)
     if dim is None:
@@ -308,8 +307,6 @@ def effective_nyquist(P, n, *, units="psa"):
     >>> float(effective_nyquist(periodogram(grid, 2 * m), m * m))
     1.0
     """
-    from samplers import check_int
-
     n = check_int(n, "n")
     radii, mean = cumulative_power(P)
     start = np.flatnonzero((radii >= math.sqrt(n) / 2) & (mean > 0.5))
@@ -365,8 +362,6 @@ def oscillation(P, n, *, units="psa"):
     >>> oscillation(np.ones((101, 101)), 16)["oscillation"]
     0.0
     """
-    from samplers import check_int
-
     n = check_int(n, "n")
     values, ring, counts = _ring_stats(P)
     mean = np.bincount(ring, weights=values, minlength=len(counts)) / counts

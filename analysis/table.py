@@ -3,21 +3,34 @@
 from __future__ import annotations
 
 import math
+import os
 import platform
 import statistics
 import zlib
-import os
 from dataclasses import dataclass
 
 import numpy as np
+import scipy
 
+import raytrace
+from raytrace import render_samples
+from samplers import check_int
+
+from . import __version__
 from ._cases import (ADAPTIVE, _adaptive_cases, _check_lists, _check_table_memory,  # noqa: F401
                      _table_samplers, applicable_samplers, check_case)
+from ._pool import process_pool
+from ._progress import progress_bar
+from .intervals import interval_coverage
+from .metrics import error_metrics, pixel_lens_correlation
+from .defaults import DEFAULT_SCENE, TABLE_STRATEGIES_EXTRA
+from .timing import ENGINES, table_engine, time_adaptive, time_render, timing_record
+from .variance import adaptive_blur as blur
 
-DEFAULT_SCENE = "checker-tilted"
 DEFAULT_SPP = (16,)
 DEFAULT_TRIALS = 16
-STRATEGIES = ("shuffled", "joint", "identity", "adaptive")
+# a case's seed is keyed by its strategy's index here: the order is fixed
+STRATEGIES = raytrace.STRATEGIES + TABLE_STRATEGIES_EXTRA
 
 
 def case_seed(seed, sampler, spp, strategy, trial):
@@ -36,8 +49,6 @@ def _trial(job):
     """One trial of one case on the table's engine, timed with its sample generation
     (runs in a worker): (image, seconds, rays per pixel, fixed seconds, renders timed),
     as `analysis.timing` times every render samplab reports."""
-    from .timing import time_adaptive, time_render
-
     scene, sampler, spp, strategy, seed, engine = job
     if strategy == "adaptive":
         image, seconds, count, rays = time_adaptive(scene, sampler, spp, seed)
@@ -50,10 +61,6 @@ def _sample_correlation(scene, sampler, spp, strategy, seed, pixels=256):
     """The row's pixel_lens_corr (`metrics.pixel_lens_correlation`): of the samples the
     case's first trial render traces (seeded by `case_seed` as `plan_table` seeds it) in
     its first ``pixels`` pixels, row by row (`raytrace.render_samples`)."""
-    from raytrace import render_samples
-
-    from .metrics import pixel_lens_correlation
-
     columns, rows = scene.camera.resolution
     # the first pixels, not a spread: a numpy-drawn sampler draws a whole tile (at most
     # one render chunk, 2**16 rays) for any pixel of it, and these share the fewest tiles
@@ -65,9 +72,6 @@ def _sample_correlation(scene, sampler, spp, strategy, seed, pixels=256):
 
 
 def _row(name, spp, strategy, images, timed, reference, pixels, corr, rays, seed, engine):
-    from .intervals import interval_coverage
-    from .metrics import error_metrics
-
     m = error_metrics(images, reference.image)
     # each pixel's R = trials renders are independent replicates: how often its 95 %
     # interval holds the exact value (bootstrap resamples seeded apart from the renders)
@@ -115,11 +119,6 @@ def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFA
     """The `TablePlan` of an error table (the arguments of `error_table`); every
     ValueError of bad input is raised here, before any render. With the engine
     'numba', the compiled kernels are loaded on return."""
-    import raytrace
-    from samplers import check_int
-
-    from .timing import ENGINES, table_engine
-
     if engine not in ENGINES:
         raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
     scene = raytrace.load_scene(scene)
@@ -158,9 +157,6 @@ def run_plan(plan, progress=None, *, cancelled=None):
     renders timed), each trial timed by `analysis.timing`. ``cancelled``,
     a callable, is asked between jobs (on one worker) and stops the run with
     `Cancelled` when it says True."""
-    from ._pool import process_pool
-    from ._progress import progress_bar
-
     # the engine's kernels were loaded by plan_table, so the forked workers share them
     bar = progress_bar(len(plan.jobs), progress, label=f"samplab table {plan.scene.name}")
     results = []
@@ -187,8 +183,6 @@ class Cancelled(Exception):
 
 def table_rows(plan, results, reference, *, adaptive_blur=False):
     """The rows of ``plan``'s cases from its results (`run_plan`) and the reference."""
-    from .variance import adaptive_blur as blur
-
     scene, trials = plan.scene, plan.trials
     pixels = scene.camera.resolution[0] * scene.camera.resolution[1]
     rows = []
@@ -215,8 +209,6 @@ def case_row(scene, sampler, spp, strategy="shuffled", trials=DEFAULT_TRIALS, *,
     strategy, trials, seed and engine, timed the same way), computed alone on one worker;
     returns (row, the trials' images). ``reference`` spares recomputing the scene's
     reference."""
-    import raytrace
-
     plan = plan_table(scene, [sampler], [spp], trials, seed=seed, strategies=(strategy,), workers=1,
                       engine=engine)
     reference = raytrace.reference(plan.scene) if reference is None else reference
@@ -277,12 +269,6 @@ def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEF
     render of the case timed the same way: a row not much above it times a render's
     setup rather than its pixels (`analysis.timing.overhead_dominated`).
     """
-    import raytrace
-    import scipy
-
-    from . import __version__
-    from .timing import timing_record
-
     plan = plan_table(scene, samplers, spps, trials, seed=seed, strategies=strategies,
                       workers=workers, adaptive=adaptive, budget=budget, engine=engine)
     if on_plan is not None:

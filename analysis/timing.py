@@ -11,11 +11,14 @@ uniform, 16 spp) read 0.28 ms a render in `make demo` and 14 ms in ``samplab tab
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import statistics
 import time
 
+import raytrace
 from raytrace import ENGINES
+from raytrace.adaptive import four_corners, variance_adaptive
 
 ENGINE_NOTES = {"numba": "compiled kernels", "numpy": "numpy arrays"}
 # a trial's render is repeated (same seed, same image) until this much is timed: at
@@ -52,8 +55,6 @@ def table_engine(scene, engine="auto", *, adaptive=False):
         'numpy' or 'numba'. With 'numba', the kernels are loaded on return (in this
         process, and so in the workers it forks).
     """
-    import raytrace
-
     if engine not in ENGINES:
         raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
     if adaptive or scene.world.kind == "mesh":
@@ -105,8 +106,6 @@ def steady_seconds(run, *, min_seconds=MIN_SECONDS, max_repeats=MAX_REPEATS, min
 
 
 def _one_pixel(scene):
-    import dataclasses
-
     return dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=(1, 1)))
 
 
@@ -118,8 +117,6 @@ def time_render(scene, sampler, spp, strategy, seed, engine):
     (imports, compiled kernels, caches such as the N-queens base search), and is then
     timed alone (best of at least five): ``fixed seconds``, what a render of the case
     costs beyond its pixels."""
-    import raytrace
-
     key = (scene.name, scene.source, scene.camera.resolution, sampler, spp, strategy, engine)
 
     def render(target):
@@ -139,8 +136,6 @@ def time_adaptive(scene, sampler, budget, seed):
     """One trial of an adaptive row (numpy), timed as `time_render` times a render:
     returns (image, seconds, renders timed, rays per pixel); the first in a process runs
     once off the clock."""
-    from raytrace.adaptive import four_corners, variance_adaptive
-
     def run():
         if sampler == "four-corners":
             return four_corners(scene, budget)

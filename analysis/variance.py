@@ -3,6 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+from skimage.filters import gaussian
+
+import raytrace
+from samplers import check_int
+
+from ._progress import progress_bar
 
 
 def adaptive_blur(image, variance, *, sigma=1.0, quantile=0.75):
@@ -25,8 +31,6 @@ def adaptive_blur(image, variance, *, sigma=1.0, quantile=0.75):
     >>> bool(out[2, 2] < 1.0), out[0, 0]
     (True, np.float64(0.0))
     """
-    from skimage.filters import gaussian
-
     image = np.asarray(image, dtype=np.float64)
     variance = np.asarray(variance, dtype=np.float64)
     if image.shape != variance.shape or image.ndim != 2:
@@ -49,11 +53,6 @@ def variance_map(scene, sampler, spp, trials, *, strategy="shuffled", rng=None, 
     -------
     mean, variance : ndarray, shape (rows, columns)
     """
-    import raytrace
-    from samplers import check_int
-
-    from ._progress import progress_bar
-
     trials = check_int(trials, "trials", minimum=2)
     root = rng if isinstance(rng, np.random.SeedSequence) else np.random.SeedSequence(rng)
     images = []

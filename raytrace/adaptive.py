@@ -24,7 +24,7 @@ import numpy as np
 from samplers import as_generator, check_int
 
 from .camera import ThinLensCamera
-from .render import trace_pixels
+from .renderer import trace_pixels
 from .samples import sample_groups
 from .worlds import shade, world_in_camera
 

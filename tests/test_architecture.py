@@ -3,6 +3,9 @@ no package importing another's private module, no module over 400 lines, no func
 raytrace or analysis above cyclomatic complexity 15, none taking more than 16 parameters."""
 
 import ast
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -25,13 +28,28 @@ def modules():
     return found
 
 
+def _dotted(node):
+    """'a.b.c' of an attribute chain rooted at a name, else None."""
+    parts = []
+    while isinstance(node, ast.Attribute):
+        parts.append(node.attr)
+        node = node.value
+    return ".".join([node.id, *reversed(parts)]) if isinstance(node, ast.Name) else None
+
+
 def imports(name, path, known):
-    """Every project module ``name`` imports, at module level or inside functions."""
+    """Every project module ``name`` imports, at module level or inside functions, and
+    those it reaches lazily: ``lazy_loader.load("x")``, a package's ``lazy_loader.attach``
+    of its submodules, and ``pkg.sub.name`` through a package it imported."""
     package = name if path.name == "__init__.py" else name.rpartition(".")[0]
-    out = set()
-    for node in ast.walk(ast.parse(path.read_text())):
+    tree = ast.parse(path.read_text())
+    out, bound = set(), {}
+    for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             targets = [alias.name for alias in node.names]
+            bound.update({alias.asname or alias.name.split(".")[0]:
+                          alias.name if alias.asname else alias.name.split(".")[0]
+                          for alias in node.names})
         elif isinstance(node, ast.ImportFrom):
             if node.level:
                 base = package.split(".")
@@ -42,6 +60,9 @@ def imports(name, path, known):
             # 'from x import y' names the submodule x.y when there is one
             targets = [f"{stem}.{alias.name}" if f"{stem}.{alias.name}" in known else stem
                        for alias in node.names]
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) and \
+                node.func.attr in ("load", "attach") and _dotted(node.func.value) in ("lazy_loader", "_lazy"):
+            targets = _lazy_targets(node, name)
         else:
             continue
         for target in targets:
@@ -49,7 +70,33 @@ def imports(name, path, known):
                 target = target.rpartition(".")[0]
             if target:
                 out.add(target)
+    for node in ast.walk(tree):             # `x = lazy_loader.load("pkg")` binds x to pkg
+        if isinstance(node, ast.Assign) and isinstance(node.value, ast.Call) and \
+                isinstance(node.value.func, ast.Attribute) and node.value.func.attr == "load":
+            for target in node.targets:
+                if isinstance(target, ast.Name) and node.value.args and \
+                        isinstance(node.value.args[0], ast.Constant):
+                    bound[target.id] = node.value.args[0].value
+    for node in ast.walk(tree):
+        dotted = _dotted(node) if isinstance(node, ast.Attribute) else None
+        root = dotted and dotted.split(".")[0]
+        if root in bound and bound[root].split(".")[0] in PACKAGES:
+            target = bound[root] + dotted[len(root):]
+            while target and target not in known:
+                target = target.rpartition(".")[0]
+            if target and target != name:
+                out.add(target)
     return out
+
+
+def _lazy_targets(call, name):
+    """The modules a ``lazy_loader.load``/``attach`` call names."""
+    if call.func.attr == "load":
+        return [a.value for a in call.args[:1] if isinstance(a, ast.Constant)]
+    keywords = {k.arg: k.value for k in call.keywords}
+    subs = [e.value for e in getattr(keywords.get("submodules"), "elts", [])]
+    attrs = [k.value for k in getattr(keywords.get("submod_attrs"), "keys", [])]
+    return [f"{name}.{sub}" for sub in subs + attrs]
 
 
 def graph():
@@ -64,10 +111,13 @@ def graph():
 
 def test_the_walk_sees_the_imports_it_must():
     edges = graph()
-    assert "raytrace.samples" in edges["raytrace.render"]
+    assert "raytrace.samples" in edges["raytrace.renderer"]
     assert "samplers._validate" in edges["samplers.families.stratified"]
-    assert "raytrace.render" in edges["raytrace.exact._estimate"]       # inside a function
+    assert "raytrace.renderer" in edges["raytrace.exact._estimate"]       # inside a function
     assert "samplers.kernels" in edges["raytrace.engine.kernel"]                 # from x import y
+    assert "raytrace.renderer" in edges["raytrace"]                        # lazy_loader.attach
+    assert "samplers" in edges["analysis.cli.scenes"]                      # lazy_loader.load
+    assert "analysis.table" in edges["analysis.cli.table"]                 # analysis.table.f()
 
 
 def find_cycles(edges):
@@ -180,3 +230,61 @@ def test_no_library_function_takes_more_than_16_parameters():
                 + bool(a.kwarg))
     worst = max((count(node), where) for where, node in functions(PACKAGES))
     assert worst[0] <= 16, worst
+
+
+def _inner_imports(path):
+    """(line, own?) of every import statement inside a function of ``path``."""
+    found = []
+    for fn in ast.walk(ast.parse(path.read_text())):
+        if isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            for node in ast.walk(fn):
+                if isinstance(node, ast.Import):
+                    own = any(a.name.split(".")[0] in PACKAGES for a in node.names)
+                elif isinstance(node, ast.ImportFrom):
+                    own = bool(node.level) or node.module.split(".")[0] in PACKAGES
+                else:
+                    continue
+                found.append((node.lineno, own))
+    return found
+
+
+def test_analysis_imports_its_own_packages_at_module_level():
+    """The packages load their submodules lazily, so a module's own imports sit at its
+    top, where readers and tools see them; the others inside a function say why."""
+    own, silent = [], []
+    for name, path in modules().items():
+        if not name.startswith("analysis"):
+            continue
+        lines = path.read_text().splitlines()
+        for line, is_own in _inner_imports(path):
+            if is_own:
+                own.append(f"{name}:{line}")
+            elif "#" not in lines[line - 1] and not lines[line - 2].strip().startswith("#"):
+                silent.append(f"{name}:{line}: {lines[line - 1].strip()}")
+    assert not own, "imports of samplers/raytrace/analysis inside functions: " + ", ".join(own)
+    assert not silent, "an import inside a function says why:\n" + "\n".join(silent)
+
+
+def test_the_walk_finds_imports_inside_functions():
+    path = ROOT / "analysis" / "_io.py"
+    assert any(not own for _, own in _inner_imports(path))
+
+
+LAZY = ("raytrace", "analysis", "analysis.figures", "analysis.studies")
+
+
+def test_lazy_packages_load_no_numpy_until_used_and_every_name_resolves():
+    code = ("import sys, importlib\n"
+            f"packages = [importlib.import_module(p) for p in {LAZY!r}]\n"
+            "print('numpy' in sys.modules)\n"
+            "for p in packages:\n"
+            "    for name in p.__all__: getattr(p, name)\n"
+            "print('numpy' in sys.modules)\n"
+            "import raytrace; print(callable(raytrace.render))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.stdout.split() == ["False", "True", "True"], out.stderr
+    # lazy_loader's EAGER_IMPORT loads every submodule at once: none fails to import
+    eager = subprocess.run([sys.executable, "-c", "import raytrace, analysis, analysis.figures, "
+                            "analysis.studies"], capture_output=True, text=True,
+                           env={**os.environ, "EAGER_IMPORT": "1"})
+    assert eager.returncode == 0, eager.stderr

@@ -1,5 +1,6 @@
 """Careless input: one line on stderr, exit code 2, no traceback, no file, before work."""
 
+import importlib
 import json
 import subprocess
 import sys
@@ -289,15 +290,14 @@ def test_a_cold_kernel_cache_is_named_before_the_compile(monkeypatch, capsys):
     import logging
     import os
 
-    import sys
-
     import raytrace._compile_note as note
     import raytrace.engine.choice
     from analysis.cli import _tell_library_notes
     from raytrace import load_scene, render
 
     calls = []
-    monkeypatch.setattr(sys.modules["raytrace.render"], "tell_if_compiling", lambda: calls.append(1))
+    monkeypatch.setattr(importlib.import_module("raytrace.renderer"), "tell_if_compiling",
+                        lambda: calls.append(1))
     scene = load_scene("checker-front")
     one = dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=(1, 1)))
     render(one, "uniform", 1, engine="numpy")

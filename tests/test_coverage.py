@@ -278,7 +278,7 @@ def test_samplabs_rqmc_estimates_match_the_peer_librarys_pools(sampler):
 
 
 def test_the_commands_defaults_are_the_studys():
-    # the parser spells them out so that --help imports no numpy
+    # the parser spells them from the numpy-free analysis.defaults
     from analysis.cli import coverage as command
     from analysis.studies import coverage as study
 

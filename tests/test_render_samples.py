@@ -2,7 +2,7 @@
 again and comparing the pixel means with the render's, on both engines."""
 
 import doctest
-import sys
+import importlib
 
 import numpy as np
 import pytest
@@ -15,7 +15,7 @@ from samplers.kernels import available
 from raytrace.camera import ThinLensCamera
 from raytrace.worlds import MeshWorld, rectangles_mesh, world_in_camera
 
-_render = sys.modules["raytrace.render"]     # the module; raytrace.render is the function
+_render = importlib.import_module("raytrace.renderer")     # the module of raytrace.render
 # a pinhole scene (pixel samples only), a lens (pixel and lens) and motion (pixel and time)
 SCENES = {"pinhole": "checker-pinhole", "lens": "rect-defocus", "time": "motion"}
 COLUMNS, ROWS = 6, 4

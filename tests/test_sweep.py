@@ -101,7 +101,7 @@ def test_cli_local_run_and_usage_errors(tmp_path):
     out = subprocess.run([sys.executable, "-m", "analysis.cli", "sweep", str(path)],
                          capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
-    assert "12 cases x 3 trials" in out.stdout
+    assert "12 cases x 3 trials" in out.stderr
     with open(tmp_path / "out.csv", newline="") as handle:
         assert len(list(csv.DictReader(handle))) == 36
     out = subprocess.run([sys.executable, "-m", "analysis.cli", "sweep", str(path),

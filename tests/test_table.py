@@ -1,5 +1,6 @@
 """The error table: metrics by hand, determinism, and what it must show on built-in scenes."""
 
+import importlib
 import json
 import math
 import subprocess
@@ -270,11 +271,7 @@ def test_a_cancelled_run_stops_between_trials():
 
 def _engines_used(monkeypatch):
     """The engine of every render from now on, as the renderer chose it."""
-    import sys
-
-    import raytrace  # noqa: F401  (the module raytrace.render, not the function)
-
-    module = sys.modules["raytrace.render"]
+    module = importlib.import_module("raytrace.renderer")
     used, choose = [], module.choose_engine
 
     def spy(engine, world, rays):
@@ -306,10 +303,10 @@ def test_a_small_and_a_large_table_use_the_same_engine_under_auto():
     """In a fresh process (no kernels loaded), 3072 rays then 3.1 M: the old 'auto'
     traced the first on numpy and the second compiled."""
     script = """
-import json, sys
+import importlib, json, sys
 import raytrace
 from analysis.table import error_table
-module = sys.modules["raytrace.render"]
+module = importlib.import_module("raytrace.renderer")
 used, choose = [], module.choose_engine
 module.choose_engine = lambda engine, world, rays: used.append(choose(engine, world, rays)) or used[-1]
 engines = []
@@ -361,11 +358,13 @@ def test_bad_engines_are_refused_before_work():
 
 def test_the_table_and_pareto_commands_take_engine_and_print_it(tmp_path):
     from analysis.cli import _build_parser
-    from analysis.cli._options import ENGINES
     from raytrace import ENGINES as library
 
-    assert ENGINES == library
-    pareto = _build_parser().parse_args(["pareto", "-o", "p.png", "--engine", "numpy"])
+    parser = _build_parser()
+    commands = next(a for a in parser._actions if a.dest == "command").choices
+    for name in ("table", "pareto"):
+        assert next(a for a in commands[name]._actions if a.dest == "engine").choices == library
+    pareto = parser.parse_args(["pareto", "-o", "p.png", "--engine", "numpy"])
     assert pareto.engine == "numpy"
     out = run("table", "--scene", "rect-focus", "--samplers", "uniform", "--spp", "4",
               "--trials", "2", "--engine", "numpy")

@@ -10,17 +10,22 @@ from __future__ import annotations
 
 import numpy as np
 
+from samplers import check_int
+
+from .._progress import progress_bar
+from . import _slopes
 from ._checks import Points, measure
 from ._claims import CLAIM_KEYS, evaluate_claims
 from ._projections import projections
 from ._randomization import randomization, xor_closed_fraction
 from ._replicates import in_unit_cube, replicate_independence, uniform_p
+from ._report import audit_report, to_json, to_markdown
 from ._resolve import resolve_sampler
-from ._structure import declared_grid, lattice_closed_fraction, latin, net_t, progressive, t_values
+from ._structure import declared_grid, latin, lattice_closed_fraction, net_t, progressive, t_values
 
-__all__ = ["CLAIM_KEYS", "audit_points", "declared_grid", "audit_sampler", "evaluate_claims", "in_unit_cube",
+__all__ = ["CLAIM_KEYS", "audit_points", "audit_report", "declared_grid", "audit_sampler", "evaluate_claims", "in_unit_cube",
            "lattice_closed_fraction", "latin", "net_t", "progressive", "projections", "randomization",
-           "replicate_independence", "resolve_sampler", "t_values", "uniform_p",
+           "replicate_independence", "resolve_sampler", "t_values", "to_json", "to_markdown", "uniform_p",
            "xor_closed_fraction"]
 
 
@@ -61,10 +66,6 @@ def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0, slopes=True, re
     an edge and a smooth integrand (`_slopes`), which a serial sampler pays for;
     ``return_points`` returns (report, replicates); ``progress`` draws a bar of the three
     steps (replicates, slopes, checks) on stderr (None: only on a terminal)."""
-    from samplers import check_int
-
-    from .._progress import progress_bar
-
     fn, name, info = resolve_sampler(sampler)
     n = check_int(n, "n")
     replicates = check_int(replicates, "replicates")
@@ -94,8 +95,6 @@ def audit_sampler(sampler, n, dim=None, *, replicates=32, rng=0, slopes=True, re
 
 def _slopes_of(fn, seed):
     """RMSE slopes of the sampler function ``fn`` in 2D (`_slopes.slopes`)."""
-    from ._slopes import slopes as measure
-
     def one_at_a_time(n, dim=2, *, rng=None, batch=None):
         # a pattern per call, each from its own generator: a function that ignores
         # ``batch`` (or its seed) is measured as it behaves
@@ -103,4 +102,4 @@ def _slopes_of(fn, seed):
         points = np.stack([np.asarray(fn(n, 2, rng=g), dtype=np.float64).reshape(n, 2)
                            for g in gens])
         return points if batch else points[0]
-    return measure(one_at_a_time, rng=seed)
+    return _slopes.slopes(one_at_a_time, rng=seed)

@@ -4,7 +4,7 @@ lines of the report card.
 A check is a `Check`: ``measure(points)`` adds its entries to the report (it may read
 the entries of the checks before it), ``verdict(report, expected)`` returns (measured,
 holds) for its claim (holds None where the claim does not apply), and ``rows(report)``
-its rows of the markdown card. `audit_points`, `evaluate_claims` and the card are loops
+its rows of the report card, (check, result) pairs. `audit_points`, `evaluate_claims` and the card are loops
 over `CHECKS`; a new claim is one `Check` here (and its default in
 `samplers._registry.DEFAULT_CLAIMS` if every sampler should claim it).
 """
@@ -16,10 +16,14 @@ from typing import Callable
 
 import numpy as np
 
+from samplers import fibonacci_index
+
+from ..best_known import TABULATED, compare_star
 from ._projections import projections
 from ._randomization import randomization
-from ._replicates import in_unit_cube, replicate_independence, uniform_p
-from ._structure import declared_grid, lattice_closed_fraction, latin, progressive, t_values
+from ._replicates import replicate_independence, uniform_p
+from ._slopes import class_holds
+from ._structure import declared_grid, latin, lattice_closed_fraction, progressive, t_values
 
 # a pooled KS p-value below this fails an 'unbiased' claim (false alarm 1e-3 a dimension)
 UNIFORM_ALPHA = 1e-3
@@ -54,7 +58,7 @@ class Points:
 class Check:
     """One check: its name (the claim it settles, if any), ``measure(points, report)`` ->
     report entries, ``verdict(report, expected)`` -> (measured, holds) or None for a
-    check no sampler claims, ``rows(report)`` -> markdown rows "| label | result |"."""
+    check no sampler claims, ``rows(report)`` -> its (check, result) rows of the card."""
 
     name: str
     measure: Callable
@@ -90,7 +94,7 @@ def _latin_verdict(report, expected):
 
 
 def _latin_rows(report):
-    return [f"| Latin (one point per 1/n interval), per dimension | {report['latin']} |"]
+    return [("Latin (one point per 1/n interval), per dimension", report["latin"])]
 
 
 # -- the t-value of each 2D projection ---------------------------------------------
@@ -113,8 +117,8 @@ def _t_value_verdict(report, expected):
 
 def _t_value_rows(report):
     t = report["t_value"]
-    return [f"| t-value of each 2D projection (base 2, n = 2^m) | "
-            f"{short(t) if t is not None else 'n/a (n not a power of two)'} |"]
+    return [("t-value of each 2D projection (base 2, n = 2^m)",
+             short(t) if t is not None else "n/a (n not a power of two)")]
 
 
 # -- progressive prefixes and blocks -----------------------------------------------
@@ -135,7 +139,7 @@ def _progressive_verdict(report, expected):
 def _progressive_rows(report):
     prog = report["progressive"]
     text = "n/a" if prog is None else f"{prog['prefixes']} / {prog['blocks']}"
-    return [f"| power-of-two prefixes / aligned blocks are (0, m, 2)-nets | {text} |"]
+    return [("power-of-two prefixes / aligned blocks are (0, m, 2)-nets", text)]
 
 
 # -- randomisation -----------------------------------------------------------------
@@ -153,7 +157,7 @@ def _randomization_verdict(report, expected):
 
 
 def _randomization_rows(report):
-    return [f"| randomisation | {report['randomization']} |"]
+    return [("randomisation", report["randomization"])]
 
 
 # -- rank-1 lattices ---------------------------------------------------------------
@@ -170,8 +174,6 @@ def _lattice(points, report):
 def _lattice_verdict(report, expected):
     # 'rules': a lattice at 2^m points, and at Fibonacci numbers in 2D (the counts the
     # lattice sampler has rules for; other counts are a sequence's prefix)
-    from samplers import fibonacci_index
-
     measured, n = report.get("lattice"), report["n"]
     applies = expected is True or (expected == "rules" and (
         power_of_two(n) or (report["dim"] == 2 and fibonacci_index(n) is not None)))
@@ -181,8 +183,8 @@ def _lattice_verdict(report, expected):
 def _lattice_rows(report):
     if report.get("lattice") is None:
         return []
-    return [f"| lattice: triples x_i - x_j + x_k that land on a point (1 for a shifted "
-            f"lattice) | {report['lattice']:.3g} |"]
+    return [("lattice: triples x_i - x_j + x_k that land on a point (1 for a shifted lattice)",
+             f"{report['lattice']:.3g}")]
 
 
 # -- a declared grid ---------------------------------------------------------------
@@ -206,8 +208,8 @@ def _grid_rows(report):
     grid = report.get("grid")
     if not grid:
         return []
-    return [f"| declared grid ({grid['declared']}, cells {grid['cells']}): one point per "
-            f"cell | {grid['one_per_cell']} (largest count {grid['max_count']}) |"]
+    return [(f"declared grid ({grid['declared']}, cells {grid['cells']}): one point per cell",
+             f"{grid['one_per_cell']} (largest count {grid['max_count']})")]
 
 
 # -- independent replicates --------------------------------------------------------
@@ -228,17 +230,17 @@ def _replicates_verdict(report, expected):
 
 def _replicates_rows(report):
     if report["replicates"] == 1:
-        return ["| replicates independent | n/a (one replicate) |"]
+        return [("replicates independent", "n/a (one replicate)")]
     details = report["replicate_details"]
     lag = (f"lag-1 correlations {short(details['lag1'])}, permutation p = "
            f"{details['lag1_p']:.3g} (alarm below {details['alpha']:g})"
            if details["lag1_p"] is not None else
            "lag-1 test: not possible with fewer than 7 replicates")
-    return [f"| replicates independent | {report['replicates_independent']} (the same point "
-            f"set twice: {short(details['same_sets']) if details['same_sets'] else 'no'}; a "
-            f"dimension shared: "
-            f"{short(details['shared_dimensions']) if details['shared_dimensions'] else 'no'}; "
-            f"{lag}) |"]
+    return [("replicates independent",
+             f"{report['replicates_independent']} (the same point set twice: "
+             f"{short(details['same_sets']) if details['same_sets'] else 'no'}; a dimension "
+             f"shared: {short(details['shared_dimensions']) if details['shared_dimensions'] else 'no'}; "
+             f"{lag})")]
 
 
 # -- uniform marginals and the unit cube -------------------------------------------
@@ -253,7 +255,7 @@ def _uniform_verdict(report, expected):
 
 
 def _uniform_rows(report):
-    return [f"| uniform marginals, smallest KS p-value | {report['uniform_p']:.3g} |"]
+    return [("uniform marginals, smallest KS p-value", f"{report['uniform_p']:.3g}")]
 
 
 def _inside(points, report):
@@ -265,7 +267,7 @@ def _inside_verdict(report, expected):
 
 
 def _inside_rows(report):
-    return [f"| every point in [0, 1) | {report['in_unit_cube']} |"]
+    return [("every point in [0, 1)", report["in_unit_cube"])]
 
 
 # -- 2D projections and the best known discrepancy ---------------------------------
@@ -285,19 +287,18 @@ def _projections_rows(report):
         return []
     flagged = [pair for pair, p in found.items() if p["flagged"]]
     worst = max(found.items(), key=lambda item: item[1]["star"])
-    return [f"| 2D projections: worst star discrepancy | {worst[0]}: {worst[1]['star']:.4f}"
-            f"{'; flagged: ' + ', '.join(flagged) if flagged else ''} |",
-            "| 2D projections: low-frequency power (white noise 1), largest anisotropy | "
-            + "; ".join(f"{pair}: {p['low_power']:.3g}, {p['anisotropy_db']:.1f} dB"
-                        for pair, p in found.items()) + " |"]
+    return [("2D projections: worst star discrepancy",
+             f"{worst[0]}: {worst[1]['star']:.4f}"
+             f"{'; flagged: ' + ', '.join(flagged) if flagged else ''}"),
+            ("2D projections: low-frequency power (white noise 1), largest anisotropy",
+             "; ".join(f"{pair}: {p['low_power']:.3g}, {p['anisotropy_db']:.1f} dB"
+                       for pair, p in found.items()))]
 
 
 def _best_known(points, report):
     """The replicates' mean star discrepancy against the lowest known for their n."""
     if points.dim != 2:
         return {"best_known_star": None}
-    from ..best_known import compare_star
-
     return {"best_known_star": compare_star(report["projections"]["0,1"]["star"], points.n)}
 
 
@@ -305,15 +306,13 @@ def _best_known_rows(report):
     best = report.get("best_known_star")
     if best is None:
         return []
-    from ..best_known import TABULATED
-
     if best["best_known"] is None:
         result = (f"{best['star']:.4f}; none tabulated for n = {best['n']} (the table holds "
                   f"{TABULATED})")
     else:
         result = (f"{best['star']:.4f} = {best['ratio']:.2f} x {best['best_known']:.4f} "
                   f"({'optimal' if best['optimal'] else 'best known'}; {best['source']})")
-    return [f"| star discrepancy against the best known for n = {best['n']} | {result} |"]
+    return [(f"star discrepancy against the best known for n = {best['n']}", result)]
 
 
 # -- RMSE slopes -------------------------------------------------------------------
@@ -323,8 +322,6 @@ def _slopes(points, report):
 
 
 def _slopes_verdict(report, expected):
-    from ._slopes import class_holds
-
     measured = report.get("slopes")
     return (None if measured is None else {k: round(v["slope"], 2) for k, v in measured.items()},
             None if measured is None else class_holds(measured, expected))
@@ -333,9 +330,9 @@ def _slopes_verdict(report, expected):
 def _slopes_rows(report):
     if not report.get("slopes"):
         return []
-    return ["| RMSE slopes, 16 .. 1024 points (95 % CI) | " + "; ".join(
+    return [("RMSE slopes, 16 .. 1024 points (95 % CI)", "; ".join(
         f"{k} {v['slope']:.2f} [{v['slope_ci'][0]:.2f}, {v['slope_ci'][1]:.2f}]"
-        for k, v in report["slopes"].items()) + " |"]
+        for k, v in report["slopes"].items()))]
 
 
 #: every check, in the order of the report card (each may read the entries of those

@@ -7,13 +7,14 @@ import itertools
 
 import numpy as np
 
+from ..discrepancy import star_discrepancy_2d
+from ..spectrum import anisotropy, periodogram, radial_average
+
 
 def spectral_summary(replicates, dims, k_max=None):
     """(low_power, anisotropy_db) of the mean periodogram of one 2D projection: the mean
     power over the annuli 1 <= |k| < sqrt(n) / 2 (white noise 1, stratified patterns far
     below), and the largest anisotropy over the annuli (dB; Lagae and Dutre 2008)."""
-    from ..spectrum import anisotropy, periodogram, radial_average
-
     n = replicates.shape[1]
     k_max = k_max or max(8, int(np.sqrt(n)))
     mean = np.mean([periodogram(r, k_max, dims=dims) for r in replicates], axis=0)
@@ -30,8 +31,6 @@ def projections(replicates, worse=2.0):
     discrepancy is more than ``worse`` times the median over the pairs (the
     padded-dimension failures: one pair correlated or repeating while the rest are
     fine)."""
-    from ..discrepancy import star_discrepancy_2d
-
     d = replicates.shape[-1]
     if d < 2:
         return {}

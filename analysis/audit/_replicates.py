@@ -102,7 +102,7 @@ def uniform_p(replicates):
     """Smallest over dimensions of the Kolmogorov-Smirnov p-value of the pooled
     coordinates against U(0, 1) (pooled stratified points fit better than chance, so
     only a small p-value is evidence)."""
-    from scipy.stats import kstest
+    from scipy.stats import kstest  # on use: scipy.stats costs 0.7 s to import
 
     pooled = replicates.reshape(-1, replicates.shape[-1])
     return float(min(kstest(column, "uniform").pvalue for column in pooled.T))

@@ -1,8 +1,9 @@
-"""The audit as a report card a person reads in one screen (markdown) or as JSON."""
+"""The audit as a report card a person reads in one screen: a `Report` (markdown by
+default, or text, JSON, csv through `analysis.results.render`)."""
 
 from __future__ import annotations
 
-from .._io import dumps
+from ..results import Column, Report, render, table
 from ._checks import CHECKS, short as _short
 
 
@@ -10,25 +11,34 @@ def _mark(holds):
     return {True: "holds", False: "**FAILS**", None: "n/a"}[holds]
 
 
-def to_json(report):
-    return dumps(report, indent=1) + "\n"
-
-
-def to_markdown(report):
+def audit_report(report):
+    """The report card of `audit_points` / `audit_sampler`'s ``report`` as a `Report`:
+    the claims (if any were checked) and every check's result."""
     count = report["replicates"]
-    lines = [f"# Audit of `{report['sampler']}`: {count} replicate{'s' if count != 1 else ''} of "
-             f"{report['n']} points in {report['dim']} dimension{'s' if report['dim'] != 1 else ''}", ""]
+    heading = (f"Audit of `{report['sampler']}`: {count} replicate{'s' if count != 1 else ''} "
+               f"of {report['n']} points in {report['dim']} dimension"
+               f"{'s' if report['dim'] != 1 else ''}")
+    tables = []
     claims = report["claims"]
     if claims:
         failed = [c["claim"] for c in claims if c["holds"] is False]
-        lines += ["**" + ("every claim holds" if not failed else
-                          f"{len(failed)} claim(s) fail: {', '.join(failed)}") + "**", "",
-                  "| claim | expected | measured | verdict |", "|---|---|---|---|"]
-        for c in claims:
-            lines.append(f"| {c['claim']} | {c['expected']} | {_short(c['measured'])} | {_mark(c['holds'])} |")
-        lines.append("")
-    lines += ["| check | result |", "|---|---|"]
-    for check in CHECKS:
-        lines += check.rows(report)
-    lines.append("")
-    return "\n".join(lines)
+        verdict = ("**every claim holds**" if not failed else
+                   f"**{len(failed)} claim(s) fail: {', '.join(failed)}**")
+        rows = [{**c, "measured_text": _short(c["measured"]), "verdict": _mark(c["holds"])}
+                for c in claims]
+        tables.append(table([Column("claim"), Column("expected"),
+                             Column("measured_text", "measured", csv=False),
+                             Column("measured", shown=False), Column("verdict", csv=False),
+                             Column("holds", shown=False)], rows, title=verdict))
+    checks = [{"check": label, "result": result} for check in CHECKS
+              for label, result in check.rows(report)]
+    tables.append(table([Column("check"), Column("result")], checks))
+    return Report(tuple(tables), data=report, heading=heading)
+
+
+def to_json(report):
+    return render(audit_report(report), "json")
+
+
+def to_markdown(report):
+    return render(audit_report(report), "markdown")

@@ -3,6 +3,12 @@ sampler claims (white noise, stratified, randomised net)."""
 
 from __future__ import annotations
 
+import numpy as np
+
+import samplers
+
+from ..convergence import convergence
+
 COUNTS = (16, 64, 256, 1024)
 TRIALS = 128
 # expected RMSE slopes in 2D (Pilleboue et al. 2015; Owen 1997 for scrambled nets):
@@ -19,12 +25,6 @@ TOLERANCE = 0.15
 def slopes(fn, rng=0, counts=COUNTS, trials=TRIALS):
     """{"disk": {"slope", "slope_ci"}, "gaussian": ...}: fitted RMSE slopes of ``fn``'s
     first two dimensions on the quarter disk (a curved edge) and the Gaussian."""
-    import numpy as np
-
-    from ..convergence import convergence
-
-    import samplers
-
     name = "audit-slopes-sampler"
     samplers.register(name, fn, replace=True)
     try:

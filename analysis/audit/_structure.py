@@ -7,6 +7,8 @@ import itertools
 
 import numpy as np
 
+import samplers
+
 
 def latin(points):
     """One bool per dimension: every interval [k/n, (k+1)/n) holds exactly one point."""
@@ -81,8 +83,6 @@ def declared_grid(points, declared):
     'balanced' (the most even grid of n cells, `samplers.balanced_factors`, as jittered
     uses) or 'pairs' (an s x s grid in every pair of dimensions, s^2 = n, as an
     orthogonal array of strength 2 gives)."""
-    import samplers
-
     n, dim = points.shape
     if declared == "balanced":
         cells = samplers.balanced_factors(n, dim)
@@ -103,7 +103,7 @@ def lattice_closed_fraction(points, triples=512, rng=0, tol=1e-9):
     is a group mod 1, so every difference of two points is a point, and a shifted
     lattice (x + Delta) still closes every triple; a prefix of a Kronecker sequence
     closes only the triples whose index i - j + k stays in range, random points none."""
-    from scipy.spatial import cKDTree
+    from scipy.spatial import cKDTree  # on use: scipy.spatial costs 0.26 s
 
     points = np.asarray(points, dtype=np.float64)
     n = len(points)

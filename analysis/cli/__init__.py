@@ -9,9 +9,14 @@ from __future__ import annotations
 
 import argparse
 import copy
+import os
 import sys
 
 from .. import __version__
+from .._io import written
+from . import (audit, convergence, coverage, error_spectrum, explain, explore, figures, pointsets,
+               samples, scenes, stability, sweep, table)
+from ._options import check_outputs, single_counts
 
 
 class _Formatter(argparse.HelpFormatter):
@@ -62,9 +67,6 @@ class UsageError(Exception):
 
 
 def _build_parser() -> argparse.ArgumentParser:
-    from . import (audit, convergence, coverage, error_spectrum, explain, explore, figures,
-                   pointsets, samples, scenes, stability, sweep, table)
-
     parser = _Parser(prog="samplab", description="Measure how well sampling patterns "
                      "integrate pixels.")
     parser.add_argument("--version", action="version", version=f"samplab {__version__}")
@@ -78,7 +80,7 @@ def _build_parser() -> argparse.ArgumentParser:
 def _tell_library_notes():
     """The library's INFO notes (raytrace: the kernels compiling on first use) as
     ``samplab: ...`` lines on stderr, one handler however often `main` runs."""
-    import logging
+    import logging  # here, not above: it costs `samplab --help` 5 ms
 
     logger = logging.getLogger("raytrace")
     if not any(getattr(h, "samplab", False) for h in logger.handlers):
@@ -91,8 +93,6 @@ def _tell_library_notes():
 
 def main(argv=None) -> int:
     """Run ``samplab`` with ``argv`` (default: ``sys.argv[1:]``); return the exit code."""
-    from ._options import check_outputs, single_counts
-
     try:
         parser = _build_parser()
         args = parser.parse_args(argv)
@@ -117,8 +117,6 @@ def main(argv=None) -> int:
         print(f"samplab: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        from .._io import written
-
         done = (f"wrote only {', '.join(written)} before it" if written
                 else "no output file was written")
         print(f"samplab: interrupted; {done}", file=sys.stderr)
@@ -128,8 +126,6 @@ def main(argv=None) -> int:
 def _quiet_stdout():
     """Point stdout at /dev/null, so the interpreter's flush at exit does not raise the
     broken pipe again (Python's documented advice for SIGPIPE)."""
-    import os
-
     try:
         sys.stdout.flush()
     except (OSError, ValueError):

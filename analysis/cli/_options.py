@@ -4,6 +4,18 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
+
+import lazy_loader
+
+import analysis
+import raytrace
+
+from .._io import check_output, write_text, written
+from ..defaults import DEFAULT_SCENE, FIGURE_FORMATS, FORMATS
+
+# `samplab --help` loads no numpy: samplers on first use, as analysis and raytrace
+samplers = lazy_loader.load("samplers")
 
 
 def names(text, option=None):
@@ -56,11 +68,9 @@ def check_suffix(path, allowed, option):
 
 # The vocabulary: one spelling, type and help text per idea, for every command (a test
 # walks every parser against it). The parser must not import numpy (``--help`` and
-# ``--version`` stay fast), so the values the library owns are read when an option is
-# used (`strategies`), and the two names kept here are tested equal to the library's.
-DEFAULT_SCENE = "checker-tilted"             # analysis.table.DEFAULT_SCENE
-FIGURE_SUFFIXES = (".png", ".svg", ".pdf")   # analysis.figures.style.FIGURE_FORMATS
-ENGINES = ("auto", "numpy", "numba")        # raytrace.ENGINES (no numpy for --help)
+# ``--version`` stay fast): the names and defaults it shares with the library come from
+# the numpy-free `analysis.defaults` and `raytrace.vocabulary`.
+FIGURE_SUFFIXES = tuple(f".{name}" for name in FIGURE_FORMATS)
 FIGURE_HELP = "figure: .png, .svg or .pdf, by the suffix"
 STRATEGY_HELP = ("shuffled: pixel, lens and time stratified alone and paired at random "
                  "(padding); joint: one sampler over all dimensions; identity: paired in "
@@ -98,8 +108,6 @@ class Deprecated(argparse.Action):
         super().__init__(option_strings, dest, help=argparse.SUPPRESS, **kwargs)
 
     def __call__(self, parser, namespace, values, option_string=None):
-        import sys
-
         print(f"samplab: {option_string} is deprecated; use {self.new}", file=sys.stderr)
         setattr(namespace, self.dest, values)
 
@@ -127,8 +135,8 @@ def seed(text):
 
 
 def add_engine(parser):
-    """``--engine`` (the names are `raytrace.ENGINES`, tested equal)."""
-    parser.add_argument("--engine", choices=ENGINES, default="auto", help=HELP["engine"])
+    """``--engine``: one of `raytrace.ENGINES`."""
+    parser.add_argument("--engine", choices=raytrace.ENGINES, default="auto", help=HELP["engine"])
 
 
 def add_seed(parser):
@@ -197,14 +205,12 @@ def add_strategy(parser, default="shuffled"):
 
 def strategies(args, *, one=False):
     """The strategies of ``--strategy``, checked against the library's ``raytrace.STRATEGIES``."""
-    from raytrace import STRATEGIES
-
     given = names(args.strategy, "--strategy") or ["shuffled"]
     for name in given:
-        if name not in STRATEGIES:
+        if name not in raytrace.STRATEGIES:
             hint = "; adaptive rows come from --adaptive" if args.command == "table" else ""
             raise ValueError(f"--strategy {args.strategy}: {name!r} is not one of "
-                             f"{', '.join(STRATEGIES)}{hint}")
+                             f"{', '.join(raytrace.STRATEGIES)}{hint}")
     if one and len(given) > 1:
         raise ValueError(f"{args.command} takes one --strategy, got {args.strategy}")
     return given[0] if one else given
@@ -231,9 +237,7 @@ IMAGE_BYTES = 32
 
 def chosen_scene(args, bytes_per_pixel=IMAGE_BYTES):
     """The scene of ``--scene`` with ``--resolution`` applied, its memory checked."""
-    from raytrace import load_scene
-
-    scene = load_scene(args.scene)
+    scene = raytrace.load_scene(args.scene)
     option = f"the resolution of {args.scene}"
     if getattr(args, "resolution", None) is not None:
         scene = with_resolution(scene, args.resolution)
@@ -246,19 +250,26 @@ def chosen_scene(args, bytes_per_pixel=IMAGE_BYTES):
 
 def with_resolution(scene, text):
     """``scene`` with its camera resolution replaced by ``'COLSxROWS'``."""
-    import dataclasses
-
     try:
         cols, rows = (int(part) for part in text.lower().split("x"))
     except ValueError:
         raise ValueError(f"--resolution must be COLSxROWS such as 64x64, got {text!r}") from None
     if cols < 1 or rows < 1:
         raise ValueError(f"--resolution must be positive, got {text!r}")
+    import dataclasses  # here, not above: it costs `samplab --help` 5 ms (inspect)
+
     return dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=(cols, rows)))
 
 
-def add_format(parser, choices):
-    parser.add_argument("--format", choices=choices, default=choices[0], help=HELP["format"])
+def print_report(report, format, path=None):
+    """A command's `analysis.results.Report` in ``format``, on stdout (or to ``path``):
+    the one way every command prints a table."""
+    write_text(path, analysis.results.render(report, format))
+
+
+def add_format(parser, default="markdown"):
+    """``--format`` of a command that prints a table: every format of `analysis.results`."""
+    parser.add_argument("--format", choices=FORMATS, default=default, help=HELP["format"])
 
 
 OUTPUT_OPTIONS = (("-o", "output"), ("--data", "data"), ("--bound", "bound"), ("--figure", "figure"))
@@ -269,8 +280,6 @@ def check_outputs(args):
     written: checked before any work (`analysis._io.check_output`). ``figures -o`` is a
     folder, made if missing. Two outputs naming one file are refused: the second would
     replace the first (``reference -o r.npy --bound r.npy`` kept only the bound)."""
-    from .._io import check_output
-
     named = {}
     for option, name in OUTPUT_OPTIONS:
         path = getattr(args, name, None)
@@ -295,8 +304,6 @@ def tell_duration(seconds, what):
     """``samplab: WHAT: about 23 min here; Ctrl-C stops it`` on stderr when ``seconds`` is
     above `LONG_RUN_S`: a run of minutes or hours started silently (or with a bar only
     on a terminal)."""
-    import sys
-
     if seconds > LONG_RUN_S:
         value, unit = min(((seconds / s, u) for s, u in ((1, "s"), (60, "min"), (3600, "h"),
                                                         (86400, "days")) if seconds >= 2 * s),
@@ -308,18 +315,12 @@ def tell_duration(seconds, what):
 def tell_written():
     """``samplab: wrote PATH[, PATH]`` on stderr, as `figures` says where its files went: a
     command whose only output is a file printed nothing at all."""
-    import sys
-
-    from .._io import written
-
     if written:
         print(f"samplab: wrote {', '.join(written)}", file=sys.stderr)
 
 
 def check_folder(path, option):
     """ValueError unless ``path`` is a writable folder or one that can be made."""
-    from .._io import check_output
-
     if path == "-":
         raise ValueError(f"{option} - (stdout) cannot take a folder of figures; give a folder")
     if os.path.isdir(path):
@@ -330,13 +331,10 @@ def check_folder(path, option):
 
 def check_memory(scene, bytes_per_pixel, option="--resolution"):
     """ValueError, before any work, when ``scene``'s image would not fit in memory."""
-    from samplers import available_memory
-    from samplers import check_memory as check
-
     columns, rows = scene.camera.resolution
-    side = int((available_memory() / bytes_per_pixel) ** 0.5)
-    check(columns * rows * bytes_per_pixel, f"{option} {columns}x{rows}",
-          f", enough for about {side}x{side}")
+    side = int((samplers.available_memory() / bytes_per_pixel) ** 0.5)
+    samplers.check_memory(columns * rows * bytes_per_pixel, f"{option} {columns}x{rows}",
+                          f", enough for about {side}x{side}")
 
 
 # bytes a point coordinate costs while a command makes and writes it, about 1.5 x the
@@ -347,7 +345,6 @@ POINT_BYTES = {"binary": 48, "text": 200}
 
 def check_points_memory(n, dim, batch=1, kind="binary", option="--n"):
     """ValueError, before any work, when ``batch`` patterns of ``n`` points will not fit."""
-    from samplers import check_memory as check
-
     count = f"{option} {n}" + (f" x {batch} patterns" if batch > 1 else "")
-    check(float(n) * dim * batch * POINT_BYTES[kind], f"{count} in {dim} dimensions")
+    samplers.check_memory(float(n) * dim * batch * POINT_BYTES[kind],
+                          f"{count} in {dim} dimensions")

@@ -4,8 +4,15 @@ from __future__ import annotations
 
 import os
 
+import lazy_loader
+
+import analysis
+
 from ._options import (FIGURE_SUFFIXES, add_format, add_n, add_progress, add_seed, add_trials,
-                       check_points_memory, check_suffix, deprecated)
+                       check_points_memory, check_suffix, deprecated, print_report)
+
+# `samplab --help` loads no numpy: samplers on first use, as analysis and raytrace
+samplers = lazy_loader.load("samplers")
 
 POINT_SUFFIXES = (".npy", ".csv", ".txt", ".pts", ".utk", ".psa", ".dat")
 
@@ -24,7 +31,7 @@ def add_commands(commands):
     deprecated(audit, "--replicates", "--trials", "trials", type=int)
     add_seed(audit)
     add_progress(audit)
-    add_format(audit, ("markdown", "json"))
+    add_format(audit)
     audit.add_argument("--no-slopes", action="store_true",
                        help="skip the RMSE slopes (16 .. 1024 points, 128 estimates each)")
     audit.add_argument("--figure", default=None, help="also draw one replicate, the worst "
@@ -40,8 +47,6 @@ def _is_point_file(target):
     its suffix, so ``audit binary.bin`` says what is wrong with the file, not that no
     sampler has that name.
     """
-    import samplers
-
     if target in samplers.names() or target.endswith(".py") or ".py:" in target:
         return False
     return os.path.exists(target) or (target.lower().endswith(POINT_SUFFIXES) and ":" not in target)
@@ -50,11 +55,9 @@ def _is_point_file(target):
 def read_replicates(paths):
     """Replicates (R, n, d) from point files (`analysis.formats.read_points`, the reader
     ``analyse`` uses): each file one replicate or a stack."""
-    import numpy as np
+    import numpy as np  # here, not above: `samplab --help` loads no numpy
 
-    from ..formats import read_points
-
-    stacks = [read_points(path) for path in paths]
+    stacks = [analysis.formats.read_points(path) for path in paths]
     shapes = {s.shape[1:] for s in stacks}
     if len(shapes) != 1:
         raise ValueError(f"point files must all hold (n, d) patterns of one shape, got {sorted(shapes)}")
@@ -82,23 +85,16 @@ def _audit_targets(args):
 
 
 def run_audit(args):
-    from .._io import write_text
-    from ..audit import audit_points, audit_sampler
-    from ..audit._report import to_json, to_markdown
-
     files = _audit_targets(args)
     if files:
         replicates = read_replicates(files)
-        report = audit_points(replicates, name=", ".join(files))
+        report = analysis.audit.audit_points(replicates, name=", ".join(files))
     else:
         check_points_memory(args.n, args.dim or 2, args.trials)
-        report, replicates = audit_sampler(args.target[0], args.n, args.dim,
-                                           replicates=args.trials, rng=args.seed,
-                                           slopes=not args.no_slopes, return_points=True,
-                                           progress=args.progress)
+        report, replicates = analysis.audit.audit_sampler(
+            args.target[0], args.n, args.dim, replicates=args.trials, rng=args.seed,
+            slopes=not args.no_slopes, return_points=True, progress=args.progress)
     if args.figure is not None:
-        from ..figures.plots import audit_figure
-
-        audit_figure(replicates, report, args.figure)
-    write_text(args.output, (to_json if args.format == "json" else to_markdown)(report))
+        analysis.figures.plots.audit_figure(replicates, report, args.figure)
+    print_report(analysis.audit.audit_report(report), args.format, args.output)
     return 0

@@ -4,15 +4,18 @@ from __future__ import annotations
 
 import argparse
 
-from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, add_format, add_n, add_progress, add_samplers,
-                       add_scene, add_seed, add_spp, add_trials, check_suffix, chosen_scene,
-                       ints, names)
-from .._io import dumps
+import analysis
 
-# the study's defaults, spelled here so that --help imports no numpy (tested equal)
-PER_INTERVAL = "2,3,4,6,8,12,16,24,32,48,64"     # analysis.studies.coverage.DEFAULT_PER_INTERVAL
-SAMPLERS = "uniform,jittered,sobol,sobol-owen,lattice"   # ... DEFAULT_SAMPLERS
-INTERVALS = 400                                          # ... DEFAULT_INTERVALS
+from .._io import atomic_open, dumps
+from ..defaults import COVERAGE_INTERVALS, COVERAGE_PER_INTERVAL, COVERAGE_SAMPLERS
+from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, add_format, add_n, add_progress, add_samplers,
+                       add_scene, add_seed, add_spp, add_trials, check_suffix, chosen_scene, ints,
+                       names, print_report)
+
+# the study's defaults, as the options spell them
+PER_INTERVAL = ",".join(map(str, COVERAGE_PER_INTERVAL))
+SAMPLERS = ",".join(COVERAGE_SAMPLERS)
+INTERVALS = COVERAGE_INTERVALS
 
 
 def add_commands(commands):
@@ -43,15 +46,11 @@ def add_commands(commands):
     add_progress(cov)
     cov.add_argument("-o", "--output", required=True, help=FIGURE_HELP)
     cov.add_argument("--data", default=None, help="also write the curves (.json)")
-    add_format(cov, ("markdown", "json"))
+    add_format(cov)
     cov.set_defaults(run=run_coverage)
 
 
 def run_coverage(args):
-    from .._io import atomic_open
-    from ..figures.plots import coverage_figure
-    from ..studies.coverage import CONTROLS, coverage_study
-
     check_suffix(args.output, FIGURE_SUFFIXES, "-o")
     check_suffix(args.data, (".json",), "--data")
     per_interval = ints(args.per_interval, "--per-interval")
@@ -59,40 +58,15 @@ def run_coverage(args):
     if args.only == "integrand" and args.resolution is not None:
         raise ValueError("--resolution is for the scene; --only integrand renders nothing")
     scene = None if args.only == "integrand" else chosen_scene(args)
-    result = coverage_study(integrand, scene, names(args.samplers, "--samplers") or [],
-                            n=args.n, spp=args.spp, per_interval=per_interval,
-                            intervals=args.intervals, trials=args.trials,
-                            controls=CONTROLS if args.controls else (), rng=args.seed,
-                            workers=args.workers, progress=args.progress)
-    coverage_figure(result, args.output)
+    study = analysis.studies.coverage
+    result = study.coverage_study(integrand, scene, names(args.samplers, "--samplers") or [],
+                                  n=args.n, spp=args.spp, per_interval=per_interval,
+                                  intervals=args.intervals, trials=args.trials,
+                                  controls=study.CONTROLS if args.controls else (), rng=args.seed,
+                                  workers=args.workers, progress=args.progress)
+    analysis.figures.plots.coverage_figure(result, args.output)
     if args.data:
         with atomic_open(args.data, option="--data") as handle:
             handle.write(dumps(result, indent=1))
-    print(dumps(result) if args.format == "json" else to_markdown(result))
+    print_report(study.coverage_report(result), args.format)
     return 0
-
-
-def to_markdown(result):
-    """The curves as tables: a row per sampler, a column per R, 't / bootstrap-t'."""
-    lines = []
-    per = result["per_interval"]
-    for key in ("integrand", "scene"):
-        part = result[key]
-        if part is None:
-            continue
-        what = (f"integrand {part['name']}, n = {part['n']}, {part['intervals']} intervals "
-                "per R" if key == "integrand" else
-                f"scene {part['name']}, {part['spp']} spp, {part['pixels']} pixels x "
-                f"{part['trials']} renders")
-        if key == "scene" and not part["reference_exact"]:
-            what += " (the reference is bounded, not exact: coverage is against it)"
-        lines += [f"Coverage of 95 % intervals (Student-t / bootstrap-t), {what}:", "",
-                  "| sampler | " + " | ".join(f"R={r}" for r in per) + " |",
-                  "|---|" + "---|" * len(per)]
-        for spec, curve in part["curves"].items():
-            cells = [f"{t:.3f} / {b:.3f}" for t, b in zip(curve["t"], curve["bootstrap_t"])]
-            lines.append(f"| {spec} | " + " | ".join(cells) + " |")
-        lines.append("")
-    lines.append("Binomial SE of a coverage near 0.95 over m intervals: sqrt(0.95 x 0.05 / m) "
-                 "(0.011 at m = 400); the --data json has every SE and the zero-width misses.")
-    return "\n".join(lines)

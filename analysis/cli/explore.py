@@ -2,7 +2,17 @@
 
 from __future__ import annotations
 
-from ._options import add_samplers, add_scene, add_seed, add_spp, add_strategy, add_trials
+import sys
+
+import lazy_loader
+
+import analysis
+
+from ._options import (add_samplers, add_scene, add_seed, add_spp, add_strategy, add_trials,
+                       chosen_samplers, chosen_scene, strategies)
+
+# `samplab --help` loads no numpy: samplers on first use, as analysis and raytrace
+samplers = lazy_loader.load("samplers")
 
 
 def add_commands(commands):
@@ -24,10 +34,6 @@ def add_commands(commands):
 
 
 def run_explore(args):
-    import sys
-
-    from ._options import chosen_samplers, chosen_scene, strategies
-
     try:
         import panel  # noqa: F401
     except ImportError:
@@ -40,22 +46,19 @@ def run_explore(args):
         raise ValueError(f"--samplers {args.samplers}: the explorer shows two samplers, "
                          f"got {len(names)}")
     strategy = strategies(args, one=True)
-    import samplers
-
     for name in names:
         samplers.resolve(name).check_spp(args.spp)       # unknown names, spp it cannot take
-    from analysis.explore import RESOLUTIONS, scene_at, serve
-
-    if args.width not in RESOLUTIONS:
-        raise ValueError(f"--width {args.width}: one of {', '.join(map(str, RESOLUTIONS))}")
+    explore = analysis.explore
+    if args.width not in explore.RESOLUTIONS:
+        raise ValueError(f"--width {args.width}: one of {', '.join(map(str, explore.RESOLUTIONS))}")
     chosen_scene(args)
-    scene_at(args.scene, args.width)          # a bad scene file fails here, before serving
+    explore.scene_at(args.scene, args.width)          # a bad scene file fails here, before serving
 
     def ready(url):
         print(f"samplab explore: serving {url} (Ctrl-C stops)", file=sys.stderr, flush=True)
         print(url, flush=True)
 
-    serve(port=args.port, host=args.host, show=not args.no_browser, ready=ready,
-          scene=args.scene, samplers=tuple(names), spp=args.spp, strategy=strategy,
-          seed=args.seed, resolution=args.width, trials=args.trials)
+    explore.serve(port=args.port, host=args.host, show=not args.no_browser, ready=ready,
+                  scene=args.scene, samplers=tuple(names), spp=args.spp, strategy=strategy,
+                  seed=args.seed, resolution=args.width, trials=args.trials)
     return 0

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import analysis
+
 from ._options import FIGURE_SUFFIXES, add_n, add_progress, add_samplers, add_workers, names
 
 
@@ -24,12 +26,11 @@ def add_commands(commands):
 
 
 def run_figures(args):
-    from ..figures import make_figures
-
-    written = make_figures(args.output, quick=args.quick, only=names(args.only, "--only"),
-                           progress=args.progress, format=args.format,
-                           samplers=names(args.samplers, "--samplers"), counts=args.n,
-                           workers=args.workers)
+    written = analysis.figures.make_figures(args.output, quick=args.quick,
+                                            only=names(args.only, "--only"), progress=args.progress,
+                                            format=args.format,
+                                            samplers=names(args.samplers, "--samplers"),
+                                            counts=args.n, workers=args.workers)
     count = len(written)
     print(f"wrote {count} figure{'s' if count != 1 else ''} and index.md to {args.output}")
     return 0

@@ -4,8 +4,15 @@ from __future__ import annotations
 
 import os
 
-from .._io import dumps
-from ._options import HELP, add_n, add_seed, check_points_memory
+import lazy_loader
+
+import analysis
+
+from .._io import atomic_open, dumps, write_text
+from ._options import HELP, add_format, add_n, add_seed, check_points_memory, print_report
+
+# `samplab --help` loads no numpy: samplers on first use, as analysis and raytrace
+samplers = lazy_loader.load("samplers")
 
 FORMATS = ("csv", "json", "npy", "utk", "psa")
 # the format an -o suffix names when --format is not given (any other suffix: csv)
@@ -14,6 +21,7 @@ SUFFIX_FORMATS = {".csv": "csv", ".json": "json", ".npy": "npy", ".utk": "utk", 
 
 def add_commands(commands):
     listing = commands.add_parser("samplers", help="list the samplers, one line each")
+    add_format(listing, "text")
     listing.set_defaults(run=run_samplers)
 
     samples = commands.add_parser("samples", help="write the points of one pattern")
@@ -30,12 +38,7 @@ def add_commands(commands):
 
 
 def run_samplers(args):
-    import samplers
-
-    width = max(map(len, samplers.names()))
-    for name in samplers.names():
-        info = samplers.info(name)
-        print(f"{name:<{width}}  {info.summary} [{info.reference}]")
+    print_report(analysis.listings.sampler_listing(), args.format)
     return 0
 
 
@@ -45,10 +48,7 @@ def _csv_text(points) -> str:
 
 
 def run_samples(args):
-    import numpy as np
-
-    import samplers
-    from .._io import atomic_open, write_text
+    import numpy as np  # here, not above: `samplab --help` loads no numpy
 
     info = samplers.info(args.sampler)
     suffix = os.path.splitext(args.output or "")[1].lower()
@@ -72,9 +72,7 @@ def run_samples(args):
         with atomic_open(args.output, "wb") as handle:
             np.save(handle, points)
         return 0
-    from ..formats import to_psa, to_utk
-
     writers = {"csv": _csv_text, "json": lambda p: dumps(p.tolist()) + "\n",
-               "utk": to_utk, "psa": to_psa}
+               "utk": analysis.formats.to_utk, "psa": analysis.formats.to_psa}
     write_text(args.output, writers[args.format](points))
     return 0

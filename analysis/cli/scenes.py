@@ -4,10 +4,18 @@ from __future__ import annotations
 
 import time
 
-from ._options import (add_engine, add_progress, add_samplers, add_scene, add_seed, add_spp,
-                       add_strategy, check_suffix, chosen_samplers, chosen_scene, deprecated,
-                       strategies, tell_written)
-from .._io import dumps
+import lazy_loader
+
+import analysis
+import raytrace
+
+from .._io import atomic_path, dumps
+from ._options import (add_engine, add_format, add_progress, add_samplers, add_scene, add_seed,
+                       add_spp, add_strategy, check_suffix, chosen_samplers, chosen_scene,
+                       deprecated, print_report, strategies, tell_written)
+
+# `samplab --help` loads no numpy: samplers on first use, as analysis and raytrace
+samplers = lazy_loader.load("samplers")
 
 # bytes a pixel costs, about twice what was measured (peak RSS): a 20000 x 20000 PNG
 # render peaked at 6.8 GB (17 bytes a pixel); the checker-pinhole reference at 210 MB
@@ -20,6 +28,7 @@ def add_commands(commands):
     scenes.add_argument("--show", metavar="NAME", default=None,
                         help="print the built-in scene's TOML file, ready to save and edit "
                         "(samplab scenes --show rect-defocus > my-scene.toml)")
+    add_format(scenes, "text")
     scenes.set_defaults(run=run_scenes)
 
     ren = commands.add_parser("render", help="render a scene to PNG or .npy")
@@ -45,33 +54,24 @@ def add_commands(commands):
 
 
 def run_scenes(args):
-    from raytrace import builtin_scenes, load_scene
-
     if args.show is not None:
         print(builtin_scene_text(args.show), end="")
         return 0
-    for name in builtin_scenes():
-        scene = load_scene(name)
-        cam = scene.camera
-        lens = "pinhole" if cam.aperture_radius_mm == 0 else f"{cam.aperture} R={cam.aperture_radius_mm:g} mm"
-        print(f"{name:<16} {scene.world.kind:<12} {cam.resolution[0]}x{cam.resolution[1]} {lens}")
+    print_report(analysis.listings.scene_listing(), args.format)
     return 0
 
 
 def builtin_scene_text(name):
     """The file of built-in scene ``name`` as shipped (package data, so a wheel user gets it
     too; its comments kept); ValueError naming ``--show`` and the built-in scenes."""
-    import difflib
+    import difflib  # here, not above: `samplab --help` need not load it
 
-    from raytrace import builtin_scenes
-    from raytrace.scene import SCENE_DIR
-
-    names = builtin_scenes()
+    names = raytrace.builtin_scenes()
     if name not in names:
         close = difflib.get_close_matches(name, names, n=1, cutoff=0.6)
         hint = f"did you mean {close[0]}? " if close else ""
         raise ValueError(f"--show {name!r}: not a built-in scene; {hint}built-in: {', '.join(names)}")
-    return (SCENE_DIR / f"{name}.toml").read_text(encoding="utf-8")
+    return (raytrace.scene.SCENE_DIR / f"{name}.toml").read_text(encoding="utf-8")
 
 
 MIN_PNG_WIDTH = 384      # a render narrower than this is a thumbnail on a slide
@@ -80,15 +80,13 @@ MIN_PNG_WIDTH = 384      # a render narrower than this is a thumbnail on a slide
 def write_image(path, image, scale=None):
     """PNG (values clipped to [0, 1], 8 bits, through scikit-image; each pixel ``scale`` x
     ``scale`` PNG pixels, nearest neighbour) or .npy, atomically."""
-    import numpy as np
-
-    from .._io import atomic_path
+    import numpy as np  # here, not above: `samplab --help` loads no numpy
 
     with atomic_path(path) as tmp:
         if path.lower().endswith(".npy"):
             np.save(tmp, image)
         else:
-            from skimage import io
+            from skimage import io  # on use: skimage.io costs 0.24 s
             if scale is None:
                 scale = max(1, -(-MIN_PNG_WIDTH // image.shape[1]))
             # one float copy, scaled and rounded in place: a 20000 x 20000 render's PNG
@@ -103,35 +101,28 @@ def write_image(path, image, scale=None):
 
 
 def run_render(args):
-    from raytrace import render
-    from samplers import check_int
-
     check_suffix(args.output, (".png", ".npy"), "-o")
     if args.scale is not None:
-        check_int(args.scale, "--scale")
+        samplers.check_int(args.scale, "--scale")
     (sampler,) = chosen_samplers(args, one=True)
     strategy = strategies(args, one=True)
     scene = chosen_scene(args, RENDER_BYTES * (args.scale or 1) ** 2)
-    image = render(scene, sampler, args.spp, strategy=strategy, rng=args.seed,
-                   engine=args.engine, workers=args.workers)
+    image = raytrace.render(scene, sampler, args.spp, strategy=strategy, rng=args.seed,
+                            engine=args.engine, workers=args.workers)
     write_image(args.output, image, args.scale)
     tell_written()
     return 0
 
 
 def run_reference(args):
-    import numpy as np
-
-    from raytrace import reference
-
-    from .._io import atomic_path
+    import numpy as np  # here, not above: `samplab --help` loads no numpy
 
     check_suffix(args.output, (".npy",), "-o")
     if args.bound:
         check_suffix(args.bound, (".npy",), "--bound")
     scene = chosen_scene(args, REFERENCE_BYTES)
     start = time.perf_counter()
-    ref = reference(scene, progress=args.progress)
+    ref = raytrace.reference(scene, progress=args.progress)
     seconds = time.perf_counter() - start
     with atomic_path(args.output) as tmp:
         np.save(tmp, ref.image)

@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import sys
+import analysis
 
-from ._options import add_format, add_progress, names
-from .._io import dumps
+from ._options import add_format, add_progress, names, print_report
 
 
 def add_commands(commands):
     stab = commands.add_parser("stability", help="every known failure mode, measured")
-    add_format(stab, ("markdown", "json"))
+    add_format(stab)
     stab.add_argument("--quick", action="store_true", help="fewer trials")
     stab.add_argument("--only", default=None, help="comma-separated check names")
     add_progress(stab)
@@ -18,9 +17,8 @@ def add_commands(commands):
 
 
 def run_stability(args):
-    from ..studies.stability import stability_report, to_markdown
-
-    rows = stability_report(quick=args.quick, only=names(args.only, "--only"),
-                            progress=args.progress)
-    sys.stdout.write(dumps(rows, indent=1) + "\n" if args.format == "json" else to_markdown(rows))
+    stability = analysis.studies.stability
+    rows = stability.stability_report(quick=args.quick, only=names(args.only, "--only"),
+                                      progress=args.progress)
+    print_report(stability.stability_table(rows), args.format)
     return 0

@@ -5,7 +5,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from ._options import add_progress, add_workers
+import analysis
+
+from .._io import check_output
+from ._options import add_format, add_progress, add_workers, print_report
 
 # what `samplab sweep --example` prints: docs/sweeps.md shows it (a test keeps the two the
 # same), every target built in, so it runs from an empty folder
@@ -37,12 +40,11 @@ def add_commands(commands):
     add_workers(sw)
     sw.add_argument("--resume", action="store_true", help="skip the cases already written")
     add_progress(sw)
+    add_format(sw)
     sw.set_defaults(run=run_sweep_command)
 
 
 def run_sweep_command(args):
-    from ..studies.sweep import load_sweep, run_sweep, summary
-
     if args.example:
         if args.file is not None:
             raise ValueError(f"--example prints an example sweep file; it takes no FILE "
@@ -53,14 +55,12 @@ def run_sweep_command(args):
         raise ValueError("name a sweep FILE (samplab sweep --example prints one to start from)")
     if args.scheduler and args.executor != "dask":
         raise ValueError("--scheduler needs --executor dask")
-    sweep = load_sweep(args.file)
-    from .._io import check_output
-
+    sweep = analysis.studies.sweep.load_sweep(args.file)
     check_output(str(sweep.output), f"{args.file}: output")   # before any case runs
     try:
-        path = run_sweep(sweep, executor=args.executor, scheduler=args.scheduler,
-                         workers=args.workers, resume=args.resume, progress=args.progress,
-                         log=lambda line: print(line, file=sys.stderr))
+        path = analysis.studies.sweep.run_sweep(
+            sweep, executor=args.executor, scheduler=args.scheduler, workers=args.workers,
+            resume=args.resume, progress=args.progress, log=lambda line: print(line, file=sys.stderr))
     except KeyboardInterrupt:
         parts = Path(str(sweep.output) + ".parts")
         kept = len(list(parts.glob("case-*.csv"))) if parts.is_dir() else 0
@@ -68,6 +68,6 @@ def run_sweep_command(args):
               f"{parts}; run the same command with --resume to finish the rest",
               file=sys.stderr)
         return 130
-    print(summary(path), end="")
-    print(f"{len(sweep.cases)} cases x {sweep.trials} trials -> {path}")
+    print_report(analysis.studies.sweep.summary_report(path), args.format)
+    print(f"samplab: {len(sweep.cases)} cases x {sweep.trials} trials -> {path}", file=sys.stderr)
     return 0

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import analysis
+
+from .._io import atomic_open
 from ._options import (FIGURE_HELP, FIGURE_SUFFIXES, add_engine, add_format, add_progress,
                        add_samplers, add_scene, add_seed, add_spp, add_strategy, add_trials,
                        check_suffix, chosen_samplers, chosen_scene, deprecated, names,
-                       strategies, tell_duration, tell_written)
+                       print_report, strategies, tell_duration, tell_written)
 
 
 def add_case_options(parser):
@@ -23,7 +26,7 @@ def add_commands(commands):
     table = commands.add_parser("table", help="the error table of a scene")
     add_case_options(table)
     add_spp(table, None, several=True)          # auto: 16, or the --budget of adaptive rows
-    add_format(table, ("markdown", "csv", "json"))
+    add_format(table)
     table.add_argument("--adaptive-blur", action="store_true",
                        help="add a SAMPLER+blur row per case (blur where the variance is high)")
     table.add_argument("--adaptive", default=None,
@@ -60,8 +63,6 @@ TRIAL_S, RAY_S = 0.01, 2e-8
 
 
 def _table(args, spps, adaptive_blur=False):
-    from ..table import error_table
-
     adaptive = names(getattr(args, "adaptive", None), "--adaptive") or ()
     chosen = None if args.samplers == "all" else names(args.samplers, "--samplers")
 
@@ -70,50 +71,42 @@ def _table(args, spps, adaptive_blur=False):
         seconds = sum(plan.trials * (TRIAL_S + RAY_S * pixels * spp) for _, spp, _ in plan.cases)
         tell_duration(seconds / plan.workers, f"{len(plan.jobs)} renders")
 
-    return error_table(chosen_scene(args), chosen, spps, args.trials, seed=args.seed,
-                       strategies=strategies(args), workers=args.workers,
-                       adaptive_blur=adaptive_blur, adaptive=adaptive,
-                       budget=getattr(args, "budget", None), progress=args.progress,
-                       engine=args.engine, on_plan=tell)
+    return analysis.table.error_table(chosen_scene(args), chosen, spps, args.trials, seed=args.seed,
+                                      strategies=strategies(args), workers=args.workers,
+                                      adaptive_blur=adaptive_blur, adaptive=adaptive,
+                                      budget=getattr(args, "budget", None), progress=args.progress,
+                                      engine=args.engine, on_plan=tell)
 
 
 def run_table(args):
-    from .._io import write_text
-    from ..report import FORMATS
-
     spps = args.spp or [args.budget or 16]
     result = _table(args, spps, args.adaptive_blur)
-    write_text(args.output, FORMATS[args.format](result))
+    print_report(analysis.report.table_report(result), args.format, args.output)
     return 0
 
 
 def run_pareto(args):
-    from .._io import atomic_open
-    from ..figures.plots import pareto_figure
-    from ..report import to_csv
-
     check_suffix(args.output, FIGURE_SUFFIXES, "-o")
     check_suffix(args.data, (".csv",), "--data")
     result = _table(args, args.spp)
-    pareto_figure(result, args.output)
+    analysis.figures.plots.pareto_figure(result, args.output)
     if args.data:
         with atomic_open(args.data, option="--data") as handle:
-            handle.write(to_csv(result))
+            handle.write(analysis.report.to_csv(result))
     tell_written()
     return 0
 
 
 def run_variance(args):
-    from ..figures.plots import variance_figure
-    from ..variance import adaptive_blur, variance_map
-
     check_suffix(args.output, FIGURE_SUFFIXES, "-o")
     (sampler,) = chosen_samplers(args, one=True)
     scene = chosen_scene(args)
-    mean, variance = variance_map(scene, sampler, args.spp, args.trials,
-                                  strategy=strategies(args, one=True), rng=args.seed,
-                                  workers=args.workers, progress=args.progress)
-    variance_figure(mean, variance, adaptive_blur(mean, variance),
-                    f"{args.scene}: {sampler}, {args.spp} spp, {args.trials} trials", args.output)
+    variance = analysis.variance
+    mean, var = variance.variance_map(scene, sampler, args.spp, args.trials,
+                                      strategy=strategies(args, one=True), rng=args.seed,
+                                      workers=args.workers, progress=args.progress)
+    analysis.figures.plots.variance_figure(
+        mean, var, variance.adaptive_blur(mean, var),
+        f"{args.scene}: {sampler}, {args.spp} spp, {args.trials} trials", args.output)
     tell_written()
     return 0

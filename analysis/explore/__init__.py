@@ -9,7 +9,13 @@ The numbers on the page are the library's (`compute_side`, `what_changed`).
 
 from __future__ import annotations
 
+import socket
+import webbrowser
+
+import raytrace
+
 from ._compute import DEFAULTS, RESOLUTIONS, Side, compute_side, row_cells, scene_at, what_changed
+from ._page import build
 
 __all__ = ["DEFAULTS", "RESOLUTIONS", "Side", "app", "compute_side", "row_cells", "scene_at",
            "serve", "what_changed"]
@@ -17,7 +23,7 @@ __all__ = ["DEFAULTS", "RESOLUTIONS", "Side", "app", "compute_side", "row_cells"
 
 def _panel():
     try:
-        import panel
+        import panel  # the optional [explore] extra
     except ImportError:
         raise ImportError("the explorer needs Panel: pip install 'samplab[explore]' "
                           "(or make explore)") from None
@@ -41,8 +47,6 @@ def app(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolutio
         # a notebook: Bokeh's and Panel's JavaScript and CSS inline in the output, not
         # from the public CDNs that pn.extension() names (blank offline, issue 36)
         pn.extension(inline=True)
-    from ._page import build
-
     return build(scene, samplers, spp, strategy, seed, resolution, trials)
 
 
@@ -50,12 +54,8 @@ def serve(*, port=0, host="127.0.0.1", show=True, ready=None, **first):
     """Serve the explorer at http://HOST:PORT/ until interrupted (port 0: a free one);
     ``ready(url)`` is called once it listens; ``first`` are `app`'s arguments."""
     pn = _panel()
-    import raytrace
-
     raytrace.prefer_compiled(1 << 23)        # load the kernels once, before the first page
     if port == 0:
-        import socket
-
         with socket.socket() as probe:           # a free port, so the origin can be named
             probe.bind((host, 0))
             port = probe.getsockname()[1]
@@ -67,8 +67,6 @@ def serve(*, port=0, host="127.0.0.1", show=True, ready=None, **first):
     if ready is not None:
         ready(url)
     if show:
-        import webbrowser
-
         server.io_loop.add_callback(webbrowser.open, url)
     server.start()
     server.io_loop.start()

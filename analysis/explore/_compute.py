@@ -10,12 +10,22 @@ exact reference, the pattern the samples the render traces in its centre pixel
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 import threading
 from dataclasses import dataclass
 
 import numpy as np
+
+import raytrace
+import samplers
+from raytrace import Cancelled as RenderCancelled, cancellable, render_samples
+from samplers import check_int
+
+from ..figures.strata import guaranteed_strata
+from ..spectrum import mean_periodogram
+from ..table import Cancelled, case_row, case_seed, plan_table
 
 RESOLUTIONS = (32, 64, 128, 256)
 DEFAULTS = {"scene": "checker-tilted", "samplers": ("uniform", "jittered"), "spp": 16,
@@ -34,8 +44,6 @@ _lock = threading.Lock()
 def scene_at(scene, width):
     """The scene (a built-in name or a scene file) rendered ``width`` pixels wide, its
     aspect ratio kept; ValueError naming a width not in RESOLUTIONS."""
-    import raytrace
-
     if width not in RESOLUTIONS:
         raise ValueError(f"resolution must be one of {RESOLUTIONS} pixels wide, got {width!r}")
     loaded = raytrace.load_scene(scene)
@@ -47,8 +55,6 @@ def scene_at(scene, width):
 def reference_of(scene):
     """The scene's reference (`raytrace.reference`), computed once a process per scene
     and resolution."""
-    import raytrace
-
     key = (scene.name, scene.source, scene.camera.resolution)
     with _lock:
         if key not in _references:
@@ -59,8 +65,6 @@ def reference_of(scene):
 def _integer(value, name, minimum, maximum=None):
     """``value`` (typed text or an int) as an int in [minimum, maximum], checked as the
     library checks it (`samplers.check_int`); ValueError naming the box and the value."""
-    from samplers import check_int
-
     if isinstance(value, str):
         try:
             value = int(value.strip())
@@ -88,10 +92,6 @@ def check_sides(scene, names, spp, strategy, trials, seed):
     """Every ValueError of the page's cases before any of their work, as `samplab table`
     raises them (`analysis.table.plan_table`: the sampler, the spp it takes, the memory
     of the renders and kept trials); returns the names resolved."""
-    import samplers
-
-    from ..table import plan_table
-
     entries = [samplers.resolve(n.strip() if isinstance(n, str) else n) for n in names]
     for entry in entries:
         plan_table(scene, [entry.name], [spp], trials, seed=seed, workers=1,
@@ -102,8 +102,6 @@ def check_sides(scene, names, spp, strategy, trials, seed):
 def request_notes(scene, names, spp, trials):
     """What the page says beside 'computing...': a serial sampler is slow (poisson took
     15-28 s a change), and a request of more than `LONG_RAYS` rays takes a while."""
-    import samplers
-
     notes = [f"{name} draws its points one at a time (serial): expect tens of seconds"
              for name in dict.fromkeys(names) if samplers.info(name).serial]
     columns, rows = scene.camera.resolution
@@ -138,15 +136,6 @@ def compute_side(scene, sampler, spp, strategy, seed, trials, *, cancelled=None)
     ``cancelled``, a callable, is asked before each render chunk (milliseconds apart,
     `raytrace.cancellable`) and between the steps; `analysis.table.Cancelled` once it
     says True."""
-    import contextlib
-
-    import samplers
-
-    from ..figures.strata import guaranteed_strata
-    from ..spectrum import mean_periodogram
-    from ..table import Cancelled, case_row, case_seed
-    from raytrace import Cancelled as RenderCancelled, cancellable, render_samples
-
     def check():
         if cancelled is not None and cancelled():
             raise Cancelled("a newer request replaced this one")

@@ -17,9 +17,13 @@ from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
+import raytrace
+import samplers
+
+from ..figures.style import error_palette
+from ..table import Cancelled
 from ._compute import (DEFAULTS, PERIODOGRAM_K, RESOLUTIONS, TABLE_COLUMNS, check_request,
-                       check_sides, compute_side, request_notes, row_cells, scene_at,
-                       what_changed)
+                       check_sides, compute_side, request_notes, row_cells, scene_at, what_changed)
 
 _executor = ThreadPoolExecutor(max_workers=1, thread_name_prefix="samplab-explore")
 SIZE = 190                     # pixels of a plot's frame: both samplers fit 1280 x 720
@@ -35,8 +39,9 @@ def image_frame(columns, rows):
 
 
 def _image_figure(title, palette, low, high, *, log=False, colour_bar=True):
+    # Panel's Bokeh: the [explore] extra
     from bokeh.models import ColorBar, ColumnDataSource, LinearColorMapper, LogColorMapper
-    from bokeh.plotting import figure
+    from bokeh.plotting import figure  # Panel's Bokeh: the [explore] extra
 
     mapper = (LogColorMapper if log else LinearColorMapper)(palette=palette, low=low, high=high)
     source = ColumnDataSource({"image": [np.zeros((1, 1))], "dw": [1], "dh": [1]})
@@ -51,8 +56,8 @@ def _image_figure(title, palette, low, high, *, log=False, colour_bar=True):
 
 
 def _pattern_figure(title):
-    from bokeh.models import ColumnDataSource
-    from bokeh.plotting import figure
+    from bokeh.models import ColumnDataSource  # Panel's Bokeh: the [explore] extra
+    from bokeh.plotting import figure  # Panel's Bokeh: the [explore] extra
 
     fig = figure(title=title, frame_width=SIZE, frame_height=SIZE, toolbar_location=None,
                  x_range=(0, 1), y_range=(0, 1))
@@ -68,9 +73,7 @@ class Column:
     """The pictures of one sampler: render, signed error, pattern with strata, periodogram."""
 
     def __init__(self, label, error_mapper=None):
-        from bokeh.palettes import Greys256, Viridis256
-
-        from ..figures.style import error_palette
+        from bokeh.palettes import Greys256, Viridis256  # Panel's Bokeh: the [explore] extra
 
         # the figures' colour map (positive error red): Bokeh's RdBu11 runs blue to red,
         # reversed it had drawn positive error blue
@@ -82,7 +85,7 @@ class Column:
             self.error, self.error_source, self.error_mapper = _image_figure(
                 f"{label}: render − exact", diverging, -0.1, 0.1)
         else:                                     # the other column's mapper: one colour scale
-            from bokeh.models import ColorBar
+            from bokeh.models import ColorBar  # Panel's Bokeh: the [explore] extra
 
             self.error, self.error_source, _ = _image_figure(
                 f"{label}: render − exact", diverging, -0.1, 0.1, colour_bar=False)
@@ -97,7 +100,7 @@ class Column:
         return [self.render, self.error, self.pattern, self.spectrum]
 
     def layout(self):
-        import panel as pn
+        import panel as pn  # the optional [explore] extra
 
         panes = [pn.pane.Bokeh(f) for f in self.figures()]
         return pn.Column(pn.Row(*panes[:2]), pn.Row(*panes[2:]))
@@ -146,7 +149,7 @@ def table_html(sides, uniform_row):
 def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolution=None,
           trials=None):
     """The explorer as a Panel layout (in a notebook, or served by `samplab explore`)."""
-    import panel as pn
+    import panel as pn  # the optional [explore] extra
 
     options = {**DEFAULTS, **{k: v for k, v in dict(
         scene=scene, samplers=samplers, spp=spp, strategy=strategy, seed=seed,
@@ -166,10 +169,7 @@ def build(scene=None, samplers=None, spp=None, strategy=None, seed=None, resolut
 
 def _widgets(options):
     """The page's inputs: scene, samplers A and B, spp, strategy, seed, width, trials."""
-    import panel as pn
-    import raytrace
-    import samplers
-
+    import panel as pn  # the optional [explore] extra
     names = samplers.names()
     # text boxes, not IntInput: its bounded number box kept 0, -4 or abc in view while
     # the page went on showing the old results as done; whatever is typed now reaches
@@ -199,7 +199,7 @@ class _Explorer:
     KEYS = ("scene", "left", "right", "spp", "strategy", "seed", "resolution", "trials")
 
     def __init__(self, options):
-        import panel as pn
+        import panel as pn  # the optional [explore] extra
 
         self.widgets = _widgets(options)
         self.left = Column("A")
@@ -248,9 +248,7 @@ class _Explorer:
                                   f'style="color:#b00">{html.escape(message)}</span>')
 
     async def update(self, *_):
-        import panel as pn
-
-        from ..table import Cancelled
+        import panel as pn  # the optional [explore] extra
 
         doc = pn.state.curdoc
         mine = next(self.generation) + 1

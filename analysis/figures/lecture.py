@@ -3,13 +3,26 @@
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.collections import PolyCollection
+from matplotlib.colors import LogNorm, hsv_to_rgb
 
+import samplers
+from raytrace import reference, render, render_samples
+from raytrace.adaptive import four_corners, variance_adaptive
+from raytrace.scene import variant as _scene
+from samplers import concentric_map, polar_map
+
+from ..convergence import convergence
+from ..explain import explain
+from ..spectrum import mean_periodogram, radial_average
+from ..table import error_table
+from ..variance import adaptive_blur, variance_map
+from .plots import convergence_figure as draw, explain_figure, pareto_figure, variance_figure
+from .strata import guaranteed_strata
 from .style import ERROR_CMAP, pyplot, save
 
 def gallery_samplers():
     """Every per-pixel sampler (the screen samplers need a screen), in registry order."""
-    import samplers
-
     return [n for n in samplers.names() if not samplers.info(n).screen]
 
 
@@ -19,10 +32,6 @@ GALLERY_COLUMNS = 7
 def gallery(path, quick, workers=None, samplers_shown=None, counts=(16, 256)):
     """One pattern per sampler at each of ``counts``, with the strata its claims
     guarantee (`analysis.figures.strata`)."""
-    import samplers
-
-    from .strata import guaranteed_strata
-
     plt = pyplot()
     names = list(samplers_shown or gallery_samplers())
     columns = min(GALLERY_COLUMNS, len(names))
@@ -52,12 +61,6 @@ def gallery(path, quick, workers=None, samplers_shown=None, counts=(16, 256)):
 
 
 def spectra(path, quick, workers=None):
-    from matplotlib.colors import LogNorm
-
-    import samplers
-
-    from ..spectrum import mean_periodogram, radial_average
-
     plt = pyplot()
     names = ["uniform", "jittered", "nrooks", "multijitter", "sobol"] + ([] if quick else ["poisson"])
     trials = 8 if quick else 64
@@ -84,9 +87,6 @@ def spectra(path, quick, workers=None):
 
 
 def nrooks_shuffle(path, quick, workers=None):
-    from raytrace import render_samples
-    from raytrace.scene import variant as _scene
-
     plt = pyplot()
     fig, axes = plt.subplots(1, 2, figsize=(10, 5), layout="constrained")
     scene = _scene("rect-defocus")
@@ -106,15 +106,11 @@ def nrooks_shuffle(path, quick, workers=None):
 
 
 def disk_maps(path, quick, workers=None):
-    from samplers import concentric_map, polar_map
-
     plt = pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(13, 4.6), layout="constrained")
     k = 8
     t = np.linspace(0, 1, 60)
     # one colour per cell, traceable from square to disk: hue by column, lightness by row
-    from matplotlib.collections import PolyCollection
-    from matplotlib.colors import hsv_to_rgb
     colours = [hsv_to_rgb((i / k, 0.85, 0.35 + 0.65 * j / (k - 1))) for i in range(k) for j in range(k)]
     for ax, (name, fn) in zip(axes, (("square", lambda u: u), ("polar", polar_map),
                                      ("concentric", concentric_map))):
@@ -152,9 +148,6 @@ def _images(path, panels, title, cmap="gray"):
 
 
 def pinhole_vs_lens(path, quick, workers=None):
-    from raytrace import reference
-    from raytrace.scene import variant as _scene
-
     size = [240, 160] if quick else [480, 320]   # at 48 x 32 the blur hides in the pixels
     pin = reference(_scene("rect-defocus", f_number=0.0, resolution=size)).image
     lens = reference(_scene("rect-defocus", resolution=size)).image
@@ -163,9 +156,6 @@ def pinhole_vs_lens(path, quick, workers=None):
 
 
 def correlation_artefact(path, quick, workers=None):
-    from raytrace import reference, render
-    from raytrace.scene import variant as _scene
-
     scene = _scene("rect-defocus")
     ref = reference(scene).image
     spp = 16 if quick else 64
@@ -178,9 +168,6 @@ def correlation_artefact(path, quick, workers=None):
 
 
 def motion_blur(path, quick, workers=None):
-    from raytrace import reference, render
-    from raytrace.scene import variant as _scene
-
     scene = _scene("motion")
     ref = reference(scene).image
     uni = render(scene, "uniform", 4, rng=2, workers=workers)
@@ -194,8 +181,6 @@ def motion_blur(path, quick, workers=None):
 
 
 def error_table_figure(path, quick, workers=None):
-    from ..table import error_table
-
     plt = pyplot()
     trials = 4 if quick else 16
     names = ["uniform", "jittered", "nrooks", "nqueens", "multijitter", "cmj", "sobol", "halton"]
@@ -215,9 +200,6 @@ def error_table_figure(path, quick, workers=None):
 
 
 def convergence_figure(path, quick, workers=None):
-    from ..convergence import convergence
-    from .plots import convergence_figure as draw
-
     counts = [16, 64, 256, 1024] if quick else [16, 32, 64, 128, 256, 512, 1024, 2048, 4096]
     result = convergence("disk", ["uniform", "jittered", "nrooks", "sobol"], counts,
                          32 if quick else 256, rng=0)
@@ -225,9 +207,6 @@ def convergence_figure(path, quick, workers=None):
 
 
 def pareto(path, quick, workers=None):
-    from .plots import pareto_figure
-    from ..table import error_table
-
     result = error_table("checker-front", ["uniform", "jittered", "multijitter", "sobol"],
                          [1, 4, 16] if quick else [1, 4, 16, 64, 256], 4 if quick else 16, seed=0,
                          workers=workers)
@@ -235,9 +214,6 @@ def pareto(path, quick, workers=None):
 
 
 def variance(path, quick, workers=None):
-    from .plots import variance_figure
-    from ..variance import adaptive_blur, variance_map
-
     mean, var = variance_map("rect-defocus", "jittered", 16, 8 if quick else 32, rng=0,
                              workers=workers)
     variance_figure(mean, var, adaptive_blur(mean, var),
@@ -246,8 +222,6 @@ def variance(path, quick, workers=None):
 
 
 def adaptive(path, quick, workers=None):
-    from raytrace.adaptive import four_corners, variance_adaptive
-
     plt = pyplot()
     fc = four_corners("checker-front", 8)
     va = variance_adaptive("rect-defocus", 16, rng=0)
@@ -268,9 +242,6 @@ def adaptive(path, quick, workers=None):
 
 
 def explain_spectra(path, quick, workers=None):
-    from ..explain import explain
-    from .plots import explain_figure
-
     result = explain("disk", ["uniform", "jittered", "sobol-owen"], 64,
                      trials=128 if quick else 512, rng=0)
     explain_figure(result, path, seed=0)

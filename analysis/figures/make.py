@@ -8,7 +8,13 @@ import shutil
 import tempfile
 from functools import partial
 
+from samplers import check_int, info
+
+from .._io import atomic_open
+from .._pool import process_pool
+from .._progress import progress_bar
 from .lecture import FIGURES
+from .style import FIGURE_FORMATS
 
 
 def _counts(quick, small, full):
@@ -61,10 +67,6 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None, format="png"
     ``counts`` choose the gallery's columns and point counts (default: every per-pixel
     sampler at 16 and 256 points). ``workers`` processes draw whole figures at once
     (default: one per core); the figures do not depend on it."""
-    from samplers import check_int
-
-    from .._progress import progress_bar
-
     names = _check_figures(out_dir, only, format, samplers, counts)
     workers = min(os.cpu_count() or 1, len(names)) if workers is None else check_int(workers, "workers")
     if not os.path.isdir(out_dir):
@@ -87,10 +89,6 @@ def make_figures(out_dir, *, quick=False, only=None, progress=None, format="png"
 
 def _check_figures(out_dir, only, format, samplers, counts):
     """The figures' names, every argument checked before the folder is made."""
-    from samplers import check_int, info
-
-    from .style import FIGURE_FORMATS
-
     if format not in FIGURE_FORMATS:
         raise ValueError(f"format must be one of {', '.join(FIGURE_FORMATS)}, got {format!r}")
     names = list(FIGURES) if only is None else list(only)
@@ -111,9 +109,6 @@ def _draw_in_workers(names, paths, quick, gallery_options, workers, bar):
     share), each figure's own work on one core. Workers draw into a scratch folder and
     this process writes the outputs, so an interrupted run (workers terminated
     mid-figure) leaves nothing half-written and names what it wrote."""
-    from .._io import atomic_open
-    from .._pool import process_pool
-
     with tempfile.TemporaryDirectory(prefix="samplab-figures-") as scratch:
         jobs = [(name, os.path.join(scratch, os.path.basename(paths[name])), quick,
                  gallery_options) for name in names]
@@ -127,8 +122,6 @@ def _draw_in_workers(names, paths, quick, gallery_options, workers, bar):
 def _write_index(out_dir, names, quick, format, samplers, counts):
     """out_dir/index.md: a row a figure with the command that reproduces it (an --only
     run keeps the other figures' rows)."""
-    from .._io import atomic_open
-
     shown = {"--samplers": ",".join(samplers or ()), "--n": ",".join(map(str, counts or ()))}
     index = os.path.join(out_dir, "index.md")
     entries = _index_entries(index)

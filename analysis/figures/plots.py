@@ -3,7 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.colors import LogNorm
+from matplotlib.lines import Line2D
 
+from ..error_spectrum import LOW_FREQUENCY
+from ..spectrum import anisotropy, periodogram, radial_average
+from ..timing import OVERHEAD_FACTOR, overhead_dominated
 from .style import pyplot, save
 
 
@@ -11,10 +16,6 @@ def periodogram_figure(pattern, mean_p, title, path, dims=(0, 1), strata=None):
     """Pattern, mean periodogram (log colour, DC masked), radial average, anisotropy;
     ``dims`` names the two dimensions the pattern was projected on, ``strata`` (an
     `analysis.figures.strata.Strata`) is drawn under the pattern."""
-    from matplotlib.colors import LogNorm
-
-    from ..spectrum import anisotropy, radial_average
-
     plt = pyplot()
     k_max = (mean_p.shape[0] - 1) // 2
     fig, axes = plt.subplots(1, 4, figsize=(18, 4.6), layout="constrained")
@@ -90,10 +91,6 @@ def pareto_figure(result, path):
     about 0.25 ms compiled), and the title says so: the order of such points in time is
     the timer's, not the samplers'.
     """
-    from matplotlib.lines import Line2D
-
-    from ..timing import OVERHEAD_FACTOR, overhead_dominated
-
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8.5, 6), layout="constrained")
     rows = result["rows"]
@@ -151,10 +148,6 @@ def variance_figure(mean, variance, blurred, title, path):
 def audit_figure(replicates, report, path):
     """`samplab audit --figure`: one replicate in dimensions 0, 1; the projection with
     the largest star discrepancy; and that projection's mean periodogram."""
-    from matplotlib.colors import LogNorm
-
-    from ..spectrum import periodogram
-
     plt = pyplot()
     n, dim = replicates.shape[1:]
     pairs = report["projections"]
@@ -216,8 +209,6 @@ def explain_figure(result, path, seed=0):
 def error_spectrum_figure(result, path):
     """`samplab error-spectrum -o`: each sampler's radial error spectrum, normalised so
     that independent pixels are flat at 1, with the low-frequency band shaded."""
-    from ..error_spectrum import LOW_FREQUENCY
-
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 6.4), layout="constrained")
     for name, v in result["samplers"].items():

@@ -17,6 +17,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from matplotlib.collections import LineCollection
+
+import samplers
 
 
 @dataclass(frozen=True)
@@ -28,8 +31,6 @@ class Strata:
 
     def draw(self, ax, n, color="tab:blue"):
         # one LineCollection per kind of line: an artist per line made the gallery slow
-        from matplotlib.collections import LineCollection
-
         def lines(cuts):
             cuts = np.asarray(cuts, float)
             vertical = [((t, 0.0), (t, 1.0)) for t in cuts]
@@ -49,8 +50,6 @@ class Strata:
 def guaranteed_strata(name, n, dims=(0, 1), dim=None):
     """The `Strata` that sampler ``name``'s claims guarantee for ``n`` points, projected on
     ``dims`` of a ``dim``-dimensional pattern (default: the sampler's own dimension)."""
-    import samplers
-
     info = samplers.info(name)
     claims = info.claims
     dim = info.default_dim if dim is None else dim
@@ -71,8 +70,6 @@ def _claimed_grid(claims, n, dims, dim):
     """(columns, rows, its caption or None) of the cells the claims guarantee one point
     in, on ``dims``: a balanced grid, an s x s grid in every pair, or a base-2 net's
     most even elementary intervals."""
-    import samplers
-
     grid = claims.get("grid")
     if grid == "balanced":
         factors = samplers.balanced_factors(n, dim)

@@ -2,6 +2,16 @@
 
 from __future__ import annotations
 
+import os
+import sys
+
+import matplotlib
+import numpy as np
+from matplotlib.colors import to_hex
+
+from .._io import atomic_open
+from ..defaults import FIGURE_FORMATS
+
 RC = {
     "figure.dpi": 100,
     "savefig.dpi": 120,
@@ -22,10 +32,6 @@ ERROR_CMAP = "RdBu_r"
 def error_palette(n=255):
     """``n`` hex colours of `ERROR_CMAP` from its negative end to its positive end, for
     the plots that are not matplotlib's (the explorer's Bokeh images)."""
-    import matplotlib
-    import numpy as np
-    from matplotlib.colors import to_hex
-
     cmap = matplotlib.colormaps[ERROR_CMAP]
     return [to_hex(c) for c in cmap(np.linspace(0, 1, n))]
 
@@ -33,26 +39,18 @@ def error_palette(n=255):
 def pyplot():
     """matplotlib.pyplot with samplab's style, on the Agg backend (no screen needed)
     except inside a Jupyter kernel, whose inline backend shows the figures."""
-    import sys
-
-    import matplotlib
-
     if "ipykernel" not in sys.modules:
         matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # after the backend is chosen
 
     plt.rcParams.update(RC)
     return plt
 
 
-#: what a figure can be written as, from the suffix of its path (matplotlib's own writers)
-FIGURE_FORMATS = ("png", "svg", "pdf")
 
 
 def figure_format(path):
     """``'png'``, ``'svg'`` or ``'pdf'`` from ``path``'s suffix, else ValueError."""
-    import os
-
     suffix = os.path.splitext(str(path))[1].lower().lstrip(".")
     if suffix not in FIGURE_FORMATS:
         raise ValueError(f"a figure is written as {', '.join(FIGURE_FORMATS)} from the suffix of "
@@ -63,8 +61,6 @@ def figure_format(path):
 def save(fig, path):
     """Save a figure atomically (nothing half-written on failure) as PNG, SVG or PDF, by
     the suffix of ``path``, and close it."""
-    from .._io import atomic_open
-
     fmt = figure_format(path)
     try:
         with atomic_open(path, "wb") as handle:
@@ -75,5 +71,5 @@ def save(fig, path):
             tight = "tight" if fig.get_layout_engine() is None else None
             fig.savefig(handle, format=fmt, bbox_inches=tight, metadata=metadata)
     finally:
-        import matplotlib.pyplot as plt
+        import matplotlib.pyplot as plt  # after the backend is chosen
         plt.close(fig)

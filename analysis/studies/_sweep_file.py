@@ -6,6 +6,12 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+import samplers
+from raytrace import load_scene
+from samplers import check_int
+
+from ..integrands import get_integrand
+
 SWEEP_KEYS = {"name", "seed", "trials", "output", "scenes", "integrands", "samplers",
               "strategies", "spp"}
 
@@ -38,8 +44,6 @@ def _list(data, key, kind=str):
 
 def load_sweep(path) -> Sweep:
     """Read and validate a sweep file (see docs/sweeps.md); ValueError names the key."""
-    from samplers import check_int
-
     path = Path(path)
     data = _sweep_data(path)
     seed = check_int(data.get("seed", 0), "seed", minimum=0)
@@ -73,11 +77,6 @@ def _sweep_data(path):
 
 def _targets_and_samplers(path, data):
     """(scenes, integrands, samplers) of the sweep, each loaded or resolved once."""
-    import samplers
-    from raytrace import load_scene
-
-    from ..integrands import get_integrand
-
     scenes, integrands = _list(data, "scenes"), _list(data, "integrands")
     if not scenes and not integrands:
         raise ValueError("scenes or integrands must name at least one target")

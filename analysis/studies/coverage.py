@@ -15,15 +15,25 @@ import math
 
 import numpy as np
 
-DEFAULT_PER_INTERVAL = (2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64)
-DEFAULT_SAMPLERS = ("uniform", "jittered", "sobol", "sobol-owen", "lattice")
+import raytrace
+import samplers
+from samplers import check_int
+
+from .._progress import progress_bar
+from ..integrands import get_integrand
+from ..defaults import COVERAGE_INTERVALS as DEFAULT_INTERVALS
+from ..defaults import COVERAGE_PER_INTERVAL as DEFAULT_PER_INTERVAL
+from ..defaults import COVERAGE_SAMPLERS as DEFAULT_SAMPLERS
+from ..intervals import grouped, interval_coverage
+from ..results import Column, Report, table
+from ..table import check_case
+
 CONTROLS = ("unscrambled", "shared-scramble")
-DEFAULT_INTERVALS = 400
 
 
 def _unscrambled(n, dim, count, gen):
     """The first n Sobol points, the same in every replicate (no randomisation)."""
-    from scipy.stats import qmc
+    from scipy.stats import qmc  # on use: scipy.stats costs 0.7 s to import
 
     return np.broadcast_to(qmc.Sobol(dim, scramble=False).random(n), (count, n, dim))
 
@@ -47,8 +57,6 @@ def _errors(points, integrand, gen):
 def _tally(groups, truth, gen):
     """Coverage of one R: dict of the t and bootstrap-t coverage, their binomial SEs
     over the intervals (columns), the zero-width misses and the interval count."""
-    from ..intervals import interval_coverage
-
     c = interval_coverage(groups, truth, rng=gen)
     count = c["columns"]
     return {"t": c["t"], "bootstrap_t": c["bootstrap-t"],
@@ -64,10 +72,6 @@ def _curve(rows):
 
 def integrand_coverage(integrand, specs, n, per_interval, intervals, root, bar, controls):
     """The integrand panel: per sampler (and control), coverage at every R."""
-    import samplers
-
-    from ..intervals import grouped
-
     largest = max(per_interval)
     out = {}
     for spec in specs:
@@ -96,10 +100,6 @@ def integrand_coverage(integrand, specs, n, per_interval, intervals, root, bar, 
 def scene_coverage(scene, specs, spp, per_interval, trials, root, bar, workers):
     """The scene panel: per sampler, ``trials`` renders; every pixel's renders in
     disjoint groups of R, coverage over groups and pixels, at every R."""
-    import raytrace
-
-    from ..intervals import grouped
-
     reference = raytrace.reference(scene)
     out = {}
     for spec in specs:
@@ -117,10 +117,6 @@ def scene_coverage(scene, specs, spp, per_interval, trials, root, bar, workers):
 
 def _check_cases(specs, integrand, n, scene, spp):
     """Every sampler on the integrand and the scene, tried once before any work."""
-    import samplers
-
-    from ..table import check_case
-
     for spec in specs:
         function = samplers.resolve(spec)
         if integrand is not None:
@@ -136,8 +132,6 @@ def _check_cases(specs, integrand, n, scene, spp):
 def _check_counts(per_interval, trials):
     """(the values of R, the scene's trials), checked: each R >= 2 and named once, the
     trials (default: the largest R) enough for one interval of the largest."""
-    from samplers import check_int
-
     per_interval = [check_int(r, "per_interval[i]", minimum=2) for r in per_interval]
     if not per_interval:
         raise ValueError("per_interval must name at least one R >= 2")
@@ -195,12 +189,6 @@ def coverage_study(integrand="sum-ueu", scene="checker-tilted", samplers=DEFAULT
        Conference, 445-456.
     .. [2] A. B. Owen, "Practical Quasi-Monte Carlo Integration", 2023, chapter 17.
     """
-    import raytrace
-    from samplers import check_int
-
-    from .._progress import progress_bar
-    from ..integrands import get_integrand
-
     per_interval, trials = _check_counts(per_interval, trials)
     n, spp = check_int(n, "n"), check_int(spp, "spp")
     intervals = check_int(intervals, "intervals", minimum=1)
@@ -260,9 +248,7 @@ def pool_coverage(pool, truth=0.0, per_interval=(5, 10, 20), intervals=20000, *,
         "intervals"}}``, plus ``"variance"``, ``"skewness"`` and ``"excess_kurtosis"``
         of the pool.
     """
-    from scipy import stats
-    from samplers import check_int
-
+    from scipy import stats  # on use: scipy.stats costs 0.7 s to import
     values = np.asarray(pool, dtype=np.float64).ravel()
     if values.size < 2:
         raise ValueError(f"pool must hold at least 2 estimates, got {values.size}")
@@ -275,3 +261,35 @@ def pool_coverage(pool, truth=0.0, per_interval=(5, 10, 20), intervals=20000, *,
         draws = values[gen.integers(0, values.size, (r, intervals))]
         out[r] = _tally(draws, truth, gen)
     return out
+
+
+def coverage_report(result):
+    """`coverage_study`'s result as a `Report`: a table per part (integrand, scene), a
+    row per sampler, a column per R showing 't / bootstrap-t' (csv: each value apart)."""
+    per = result["per_interval"]
+    columns = [Column("sampler")]
+    for r in per:
+        columns += [Column(f"R={r}", csv=False), Column(f"t_R{r}", shown=False),
+                    Column(f"bootstrap_t_R{r}", shown=False)]
+    tables = []
+    for key in ("integrand", "scene"):
+        part = result[key]
+        if part is None:
+            continue
+        what = (f"integrand {part['name']}, n = {part['n']}, {part['intervals']} intervals "
+                "per R" if key == "integrand" else
+                f"scene {part['name']}, {part['spp']} spp, {part['pixels']} pixels x "
+                f"{part['trials']} renders")
+        if key == "scene" and not part["reference_exact"]:
+            what += " (the reference is bounded, not exact: coverage is against it)"
+        rows = []
+        for spec, curve in part["curves"].items():
+            row = {"sampler": spec}
+            for r, t, b in zip(per, curve["t"], curve["bootstrap_t"]):
+                row.update({f"R={r}": f"{t:.3f} / {b:.3f}", f"t_R{r}": t, f"bootstrap_t_R{r}": b})
+            rows.append(row)
+        tables.append(table(columns, rows,
+                            f"Coverage of 95 % intervals (Student-t / bootstrap-t), {what}:"))
+    note = ("Binomial SE of a coverage near 0.95 over m intervals: sqrt(0.95 x 0.05 / m) "
+            "(0.011 at m = 400); the --data json has every SE and the zero-width misses.")
+    return Report(tuple(tables), data=result, notes=(note,))

@@ -11,6 +11,16 @@ import tomllib
 
 import numpy as np
 
+import samplers
+from raytrace import ThinLensCamera, reference, render
+from raytrace.scene import SCENE_DIR, scene_from_dict
+from raytrace.worlds import shade
+
+from .._progress import progress_bar
+from ..results import Column, Report, table
+from ..results import render as render_report
+from ..table import error_table
+
 CHECKS = {}
 
 
@@ -22,16 +32,12 @@ def check(name):
 
 
 def _ratio_rows(scene, names, spp, trials, **kw):
-    from ..table import error_table
-
     result = error_table(scene, names, [spp], trials, seed=0, workers=1, **kw)
     rows = {(r["sampler"], r["strategy"]): r for r in result["rows"]}
     return rows
 
 
 def _scene(name, **camera):
-    from raytrace.scene import SCENE_DIR, scene_from_dict
-
     data = tomllib.loads((SCENE_DIR / f"{name}.toml").read_text())
     data["camera"].update(camera)
     return data, scene_from_dict(data)
@@ -58,12 +64,9 @@ def nrooks_diagonal(quick):
 
 @check("jittered-prime")
 def jittered_prime(quick):
-    import samplers
-
     trials = 8 if quick else 32
     out = {}
     for spp in (16, 17):
-        from ..table import error_table
         result = error_table("checker-tilted", ["uniform", "jittered"], [spp], trials, seed=0, workers=1)
         rows = {r["sampler"]: r for r in result["rows"]}
         out[spp] = rows["jittered"]["rmse"] / rows["uniform"]["rmse"]
@@ -77,8 +80,6 @@ def jittered_prime(quick):
 
 @check("grid4d-not-fourth-power")
 def grid4d_not_fourth_power(quick):
-    import samplers
-
     trials = 8 if quick else 32
     out, se = {}, {}
     for spp in (16, 17):
@@ -134,16 +135,12 @@ def _clear_errors(tried, predicted, calls, text):
 
 @check("nqueens-no-solution")
 def nqueens_no_solution(quick):
-    import samplers
-
     return _clear_errors("nqueens with n = 2 and n = 3", "no arrangement exists: a clear error",
                          [lambda n=n: samplers.nqueens(n) for n in (2, 3)], "n must be 1 or >= 4")
 
 
 @check("focus-at-or-inside-f")
 def focus_inside_f(quick):
-    from raytrace.scene import scene_from_dict
-
     data, _ = _scene("rect-focus")
 
     def at(d0):
@@ -157,8 +154,6 @@ def focus_inside_f(quick):
 
 @check("focus-at-infinity")
 def focus_at_infinity(quick):
-    from raytrace import ThinLensCamera
-
     _, scene = _scene("rect-defocus", focus_distance_m="inf")
     cam = ThinLensCamera(scene.camera)
     o, d = cam.generate_rays(np.tile([[10.5, 7.5]], (32, 1)), np.random.default_rng(0).random((32, 2)))
@@ -172,13 +167,10 @@ def focus_at_infinity(quick):
 
 @check("radius-zero-vs-pinhole")
 def radius_zero(quick):
-    from raytrace import reference
-
     _, lens = _scene("rect-focus", f_number=0.0)
     data, _ = _scene("rect-focus")
     data["camera"].pop("f_number")
     data["camera"]["aperture_radius_mm"] = 1e-12
-    from raytrace.scene import scene_from_dict
     tiny = scene_from_dict(data)
     diff = float(np.abs(reference(lens).image - reference(tiny).image).max())
     return {"tried": "exact reference with R = 0 against a square lens of R = 1e-12 mm",
@@ -189,8 +181,6 @@ def radius_zero(quick):
 
 @check("horizon")
 def horizon(quick):
-    from raytrace import reference, render
-
     _, scene = _scene("checker-pinhole")
     ref = reference(scene)
     trials = 3 if quick else 8
@@ -213,8 +203,6 @@ def horizon(quick):
 
 @check("grazing-rays")
 def grazing(quick):
-    from raytrace.worlds import shade
-
     _, scene = _scene("checker-pinhole")
     world = scene.world
     origins = np.array([[0.0], [0.0], [0.0]])                       # on the plane y = 0
@@ -229,9 +217,6 @@ def grazing(quick):
 
 @check("float32-samples")
 def float32_samples(quick):
-    import samplers
-    from raytrace import reference, render
-
     def jittered32(n, dim=2, *, rng=None, batch=None):
         return samplers.jittered(n, dim, rng=rng, batch=batch).astype(np.float32)
 
@@ -259,8 +244,6 @@ def float32_samples(quick):
 
 @check("extreme-sizes")
 def extreme_sizes(quick):
-    import samplers
-
     ok = all(samplers.get(n)(1, samplers.info(n).default_dim, rng=0).shape[0] == 1
              for n in samplers.names())
     big = 2**16 if quick else 2**20
@@ -277,8 +260,6 @@ def extreme_sizes(quick):
 @check("four-corners-slivers")
 def four_corners_slivers(quick):
     trials = 4 if quick else 16
-    from ..table import error_table
-
     result = error_table("slivers", ["jittered"], [8], trials, seed=0, workers=1,
                          adaptive=("four-corners",), budget=8)
     rows = {r["sampler"]: r for r in result["rows"]}
@@ -297,8 +278,6 @@ def four_corners_slivers(quick):
 def stability_report(*, quick=False, only=None, progress=None):
     """Run the checks (all, or ``only``) and return their rows; ``progress`` draws a bar
     on stderr, a step per check (None: only on a terminal)."""
-    from .._progress import progress_bar
-
     names = list(CHECKS) if only is None else list(only)
     for name in names:                         # every name checked before any work
         if name not in CHECKS:
@@ -311,8 +290,12 @@ def stability_report(*, quick=False, only=None, progress=None):
     return rows
 
 
+def stability_table(rows):
+    """`stability_report`'s rows as a `Report` (`analysis.results.render`)."""
+    columns = [Column("mode", "failure mode"), Column("tried"), Column("predicted"),
+               Column("measured"), Column("held")]
+    return Report((table(columns, rows),), data=rows)
+
+
 def to_markdown(rows):
-    lines = ["| failure mode | tried | predicted | measured | held |", "|---|---|---|---|---|"]
-    lines += [f"| {r['mode']} | {r['tried']} | {r['predicted']} | {r['measured']} | {r['held']} |"
-              for r in rows]
-    return "\n".join(lines) + "\n"
+    return render_report(stability_table(rows), "markdown")

@@ -13,14 +13,27 @@ is written once. The executor is a local process pool by default, or Dask: an ex
 from __future__ import annotations
 
 import csv
-import io
+import logging
 import math
 import os
+import signal
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
+import raytrace
+import samplers
+from samplers import check_memory
+
+from .._io import atomic_open, atomic_path
+from .._pool import pool_size, process_pool
+from .._progress import progress_bar
+from ..integrands import get_integrand
+from ..metrics import lag1_autocorrelation
+from ..results import Column, Report, table
+from ..results import render as render_report
 from ._sweep_file import SWEEP_KEYS, Case, Sweep, _has_pyarrow, load_sweep  # noqa: F401
 
 COLUMNS = ["case", "trial", "target", "kind", "sampler", "strategy", "spp", "rmse", "mae",
@@ -29,12 +42,8 @@ COLUMNS = ["case", "trial", "target", "kind", "sampler", "strategy", "spp", "rms
 
 def run_case(case, seed, trials, base_dir="."):
     """All trials of one case: a list of row dicts (pure: runs on any worker)."""
-    from ..metrics import lag1_autocorrelation
-
     rows = []
     if case.kind == "scene":
-        import raytrace
-
         target = case.target
         scene = raytrace.load_scene(target if not target.endswith(".toml")
                                     else os.path.join(base_dir, target))
@@ -52,10 +61,6 @@ def run_case(case, seed, trials, base_dir="."):
                          "error_autocorr": lag1_autocorrelation(error), "seconds": seconds,
                          "rays_per_s": pixels * case.spp / seconds})
     else:
-        import samplers
-
-        from ..integrands import get_integrand
-
         integrand = get_integrand(case.target)
         draw = samplers.get(case.sampler)
         for t in range(trials):
@@ -77,8 +82,6 @@ def _part_path(parts, index):
 
 
 def _write_part(parts, index, rows):
-    from .._io import atomic_open
-
     with atomic_open(_part_path(parts, index), record=False) as handle:
         writer = csv.DictWriter(handle, fieldnames=COLUMNS, lineterminator="\n")
         writer.writeheader()
@@ -106,8 +109,6 @@ def run_sweep(sweep, *, executor="local", scheduler=None, workers=None, resume=F
     resume : bool
         Skip the cases whose part file exists from an earlier, interrupted run.
     """
-    from .._progress import progress_bar
-
     sweep = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
     if executor == "local" or scheduler is None:          # workers on this machine
         _check_sweep_memory(sweep, workers or os.cpu_count() or 1)
@@ -141,9 +142,6 @@ def _check_sweep_memory(sweep, workers):
     `samplab table` makes first (``analysis._cases._check_table_memory``): each of the
     cases in flight holds its images and a render's rays (`raytrace.render_memory`).
     An over-large scene had died in a worker, a 43-line RemoteTraceback of a MemoryError."""
-    import raytrace
-    from samplers import check_memory
-
     base = sweep.output.parent
     cases = [c for c in sweep.cases if c.kind == "scene"]
     for target in dict.fromkeys(c.target for c in cases):
@@ -159,10 +157,6 @@ def _check_sweep_memory(sweep, workers):
 
 
 def _run_local(sweep, todo, parts, workers, bar, base):
-    from functools import partial
-
-    from .._pool import process_pool
-
     workers = workers or os.cpu_count() or 1
     case_rows = partial(_indexed_case, seed=sweep.seed, trials=sweep.trials, base_dir=base)
     with process_pool(workers, len(todo)) as pool:
@@ -177,22 +171,16 @@ def _indexed_case(case, seed, trials, base_dir):
 
 def _quiet_cancellations():
     """On a dask worker: its cancelled tasks are not worth a line each."""
-    import logging
-
     logging.getLogger("distributed.worker.state_machine").setLevel(logging.ERROR)
 
 
 def _run_dask(sweep, todo, parts, workers, scheduler, bar, base, log):
     try:
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import Client, LocalCluster, as_completed  # the optional [dask] extra
     except ImportError:
         raise ValueError("--executor dask needs the optional extra: pip install 'samplab[dask]'") from None
     cluster = None
     if scheduler is None:
-        from .._pool import pool_size
-
-        import signal
-
         # the workers start with SIGINT ignored (inherited), as the local pool's do: on
         # Ctrl-C the parent alone is told and closes them, where each had printed its
         # KeyboardInterrupt traceback and its cancelled tasks' warnings
@@ -236,8 +224,6 @@ def read_parts(parts):
 
 def combine(sweep, parts):
     """One tidy table of every (case, trial) row, sorted, as parquet or csv."""
-    from .._io import atomic_path
-
     rows = read_parts(parts)
     rows.sort(key=lambda r: (int(r["case"]), int(r["trial"])))
     if len(rows) != len(sweep.cases) * sweep.trials:
@@ -245,8 +231,8 @@ def combine(sweep, parts):
                          "rows; run again with --resume")
     with atomic_path(sweep.output) as tmp:
         if str(sweep.output).endswith(".parquet"):
-            import pyarrow as pa
-            import pyarrow.parquet as pq
+            import pyarrow as pa  # optional: parquet output
+            import pyarrow.parquet as pq  # optional: parquet output
 
             table = pa.table({k: [_typed(k, r[k]) for r in rows] for k in COLUMNS})
             pq.write_table(table, tmp)
@@ -267,14 +253,19 @@ def _typed(key, value):
 
 
 def summary(path_or_rows):
-    """Per case: mean RMSE with its SE, mean error (bias) with its SE, median seconds."""
+    """Per case: mean RMSE with its SE, mean error (bias) with its SE, median seconds
+    (the markdown of `summary_report`)."""
+    return render_report(summary_report(path_or_rows), "markdown")
+
+
+def summary_report(path_or_rows):
+    """A sweep's table (a path or its rows) summarised per case as a `Report`: mean RMSE
+    with its SE, mean error (bias) with its SE, median seconds a trial."""
     rows = read_table(path_or_rows) if not isinstance(path_or_rows, list) else path_or_rows
     groups = {}
     for r in rows:
         groups.setdefault(int(r["case"]), []).append(r)
-    out = io.StringIO()
-    out.write("| case | target | sampler | strategy | spp | RMSE | ± SE | bias | ± SE | s/trial |\n")
-    out.write("|---|---|---|---|---|---|---|---|---|---|\n")
+    cases = []
     for case in sorted(groups):
         g = groups[case]
         rmse = np.array([float(r["rmse"]) for r in g])
@@ -285,9 +276,15 @@ def summary(path_or_rows):
             value_se = _se(bias**2) / (2 * value) if value > 0 else 0.0
         else:
             value, value_se = rmse.mean(), _se(rmse)
-        out.write(f"| {case} | {g[0]['target']} | {g[0]['sampler']} | {g[0]['strategy']} | {g[0]['spp']} "
-                  f"| {value:.5f} | {value_se:.5f} | {bias.mean():+.5f} | {_se(bias):.5f} | {sec:.4f} |\n")
-    return out.getvalue()
+        cases.append({"case": case, "target": g[0]["target"], "sampler": g[0]["sampler"],
+                      "strategy": g[0]["strategy"], "spp": g[0]["spp"], "rmse": float(value),
+                      "rmse_se": float(value_se), "bias": float(bias.mean()), "bias_se": _se(bias),
+                      "seconds": float(sec)})
+    columns = [Column("case"), Column("target"), Column("sampler"), Column("strategy"),
+               Column("spp"), Column("rmse", "RMSE", ".5f"), Column("rmse_se", "± SE", ".5f"),
+               Column("bias", "bias", "+.5f"), Column("bias_se", "± SE", ".5f"),
+               Column("seconds", "s/trial", ".4f")]
+    return Report((table(columns, cases),), data=cases)
 
 
 def _se(values):
@@ -297,7 +294,7 @@ def _se(values):
 def read_table(path):
     path = str(path)
     if path.endswith(".parquet"):
-        import pyarrow.parquet as pq
+        import pyarrow.parquet as pq  # optional: parquet output
         return pq.read_table(path).to_pylist()
     with open(path, newline="") as handle:
         return list(csv.DictReader(handle))

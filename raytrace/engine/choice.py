@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import sys
 
-ENGINES = ("auto", "numpy", "numba")
+from ..vocabulary import ENGINES
+
 # 'auto' in a process that has not loaded the kernels stays on numpy below this many
 # rays, counted over the process's renders (`choose_engine`): importing numba and
 # loading the cached kernels costs ~0.6 s, and since the numpy engine computes Philox

@@ -53,7 +53,7 @@ def estimate(scene, *, spp=256, scrambles=8, rng=0, progress=None):
     the bound, which is statistical (``Reference.confidence``).
     """
     from ..camera import ThinLensCamera
-    from ..render import trace_pixels
+    from ..renderer import trace_pixels
     from ..worlds import world_in_camera
 
     spp = check_int(spp, "spp")

@@ -16,9 +16,9 @@ from .camera import ThinLensCamera
 from .engine.choice import NUMBA_MIN_RAYS, choose_engine, kernels_loaded
 from .engine.plan import render_key, stream_plan, stream_samples, tile_generator, tile_pixels
 from .samples import camera_samples, check_screen_strategy, sample_groups
+from .vocabulary import STRATEGIES
 from .worlds import shade, world_in_camera
 
-STRATEGIES = ("shuffled", "joint", "identity")
 CHUNK_RAYS = 1 << 16          # ~64k rays a chunk: measured ~7x faster than one huge array
 # bytes one ray in flight costs (samples, ray arrays, hits, temporaries): 140-175 B
 # measured (peak RSS of one pixel at 2**20 and 2**22 spp, numpy and compiled engines)
