@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from ._discrepancy_kernels import (abs_difference_pair_sums, abs_product_pair_sum,
-                                   min_product_sum_2d, star_kinetic)
+                                   min_product_sum_2d, star_kinetic, star_sweep)
 
 # samplab name -> scipy.stats.qmc.discrepancy method
 L2_METHODS = {"l2-star": "L2-star", "centered": "CD", "wrap-around": "WD", "mixture": "MD"}
@@ -199,7 +199,7 @@ def _star_inputs(points):
     return xs, ys, x_rank[order], y_rank[order], float(len(p))
 
 
-def star_discrepancy_2d(points):
+def star_discrepancy_2d(points, method="kinetic"):
     """Exact L-infinity star discrepancy of a 2D point set: O(n log^2 n) time, O(n)
     memory.
 
@@ -218,6 +218,9 @@ def star_discrepancy_2d(points):
     ----------
     points : array_like, shape (n, 2)
         Points in [0, 1]^2.
+    method : {"kinetic", "sweep"}
+        The kinetic tournament, O(n log^2 n), or the O(n^2) sweep it replaced (the
+        reference it is tested against, and the benchmark's baseline).
 
     Returns
     -------
@@ -238,8 +241,11 @@ def star_discrepancy_2d(points):
     >>> star_discrepancy_2d([[0.0, 0.0], [0.5, 0.5]])
     0.75
     """
+    if method not in ("kinetic", "sweep"):
+        raise ValueError(f"method must be 'kinetic' or 'sweep', got {method!r}")
     xs, ys, x_rank, y_rank, n = _star_inputs(points)
-    return float(star_kinetic(xs, ys, x_rank, y_rank, n) / n)
+    kernel = star_kinetic if method == "kinetic" else star_sweep
+    return float(kernel(xs, ys, x_rank, y_rank, n) / n)
 
 
 def l2_star_discrepancy(points):

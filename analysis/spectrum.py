@@ -65,7 +65,8 @@ def _power(xy: np.ndarray, k_max: int, checkpoint=None) -> np.ndarray:
 
 
 def periodogram(points, k_max, *, dims=(0, 1)):
-    """Exact periodogram of one point set on the integer frequencies [-k_max, k_max]^2.
+    """Exact periodogram of one point set (or of each of a stack) on the integer
+    frequencies [-k_max, k_max]^2.
 
     ``P(k) = |sum_j exp(-2 pi i k . x_j)|^2 / N``, so ``P(0) = N`` and white noise has
     ``E[P(k)] = 1`` for ``k != 0``. Computed from the separable exponentials as one
@@ -73,8 +74,8 @@ def periodogram(points, k_max, *, dims=(0, 1)):
 
     Parameters
     ----------
-    points : array_like, shape (n, d)
-        The point set; only the two dimensions ``dims`` are used.
+    points : array_like, shape (n, d) or (t, n, d)
+        The point set, or ``t`` of them; only the two dimensions ``dims`` are used.
     k_max : int
         Largest frequency along each axis, ``>= 1``.
     dims : pair of int, optional
@@ -82,7 +83,7 @@ def periodogram(points, k_max, *, dims=(0, 1)):
 
     Returns
     -------
-    ndarray, shape (2 k_max + 1, 2 k_max + 1)
+    ndarray, shape (2 k_max + 1, 2 k_max + 1), or (t, ...) for a stack
         Indexed ``[kx + k_max, ky + k_max]``.
 
     References
@@ -99,9 +100,7 @@ def periodogram(points, k_max, *, dims=(0, 1)):
     """
     k_max = _check_k_max(k_max)
     xy = _project(points, dims)
-    if xy.ndim != 2:
-        raise ValueError(f"points must have shape (n, d), got {np.shape(points)}")
-    return _power(xy[None], k_max)[0]
+    return _power(xy[None], k_max)[0] if xy.ndim == 2 else _power(xy, k_max)
 
 
 def mean_periodogram(sampler, n, trials, k_max, *, rng=None, dims=(0, 1), dim=None,

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 import _path  # noqa: F401  (must precede the samplers import)
 import numpy as np  # noqa: E402
@@ -56,8 +57,7 @@ def qmcpy_replicates(randomize, n):
 
 
 def main(argv=None):
-    from analysis.audit import audit_points
-    from analysis.audit._report import to_markdown
+    from analysis.audit import audit_points, to_markdown
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("-o", "--output", default=None)
@@ -81,8 +81,7 @@ def main(argv=None):
         print("audit_peers: qmcpy is not installed here (pip install qmcpy)", file=sys.stderr)
     text = "\n".join(cards)
     if args.output:
-        from analysis._io import write_text
-        write_text(args.output, text)
+        Path(args.output).write_text(text)
     print(text)
     return 0
 

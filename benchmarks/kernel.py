@@ -63,7 +63,7 @@ def op_time():
 
 def main():
     from raytrace import render
-    from raytrace.engine import blocks as _kernels
+    from raytrace.engine import blocks as engine_blocks
     from raytrace.engine.params import camera_parameters, checkerboard_parameters
     from raytrace.camera import ThinLensCamera
     from raytrace.worlds import world_in_camera
@@ -81,9 +81,9 @@ def main():
     rows[11:] = np.floor(rows[11:] * 256)
 
     def blocks():
-        dz = _kernels._camera_block(rows[0], rows[1], rows[2], rows[3], n, rows[11], rows[12], cam,
-                                    rows[5], rows[6], rows[7], rows[8])
-        _kernels._checker_block(rows[5], rows[6], rows[7], rows[8], dz, n, board, 0.0, rows[9])
+        dz = engine_blocks.camera_block(rows[0], rows[1], rows[2], rows[3], n, rows[11], rows[12],
+                                        cam, rows[5], rows[6], rows[7], rows[8])
+        engine_blocks.checker_block(rows[5], rows[6], rows[7], rows[8], dz, n, board, 0.0, rows[9])
     blocks()
     reps = 2000
     per_sample = best_of(lambda: [blocks() for _ in range(reps)]) / (reps * n)

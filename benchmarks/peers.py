@@ -368,7 +368,6 @@ def chart(result, path):
 def run(out, quick=False, with_mitsuba=True, resolution=None, trials=None, rounds=None):
     import numpy as np
 
-    from analysis._io import write_text
     from raytrace import reference as samplab_reference
 
     trials = trials or (2 if quick else 3)
@@ -409,8 +408,10 @@ def run(out, quick=False, with_mitsuba=True, resolution=None, trials=None, round
         result["startup"] = startup_seconds(with_mitsuba)
     os.makedirs(out, exist_ok=True)
     text = markdown(result)
-    write_text(os.path.join(out, "peers.md"), text)
-    write_text(os.path.join(out, "peers.json"), json.dumps(result, indent=1))
+    with open(os.path.join(out, "peers.md"), "w") as handle:
+        handle.write(text)
+    with open(os.path.join(out, "peers.json"), "w") as handle:
+        handle.write(json.dumps(result, indent=1))
     chart(result, os.path.join(out, "peers.png"))
     print(text)
     return result

@@ -69,11 +69,8 @@ def main():
     before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     t = best_of(lambda: star_discrepancy_2d(big), repeats=1)
     grown = max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before, 0) / 2**10
-    from analysis._discrepancy_kernels import star_sweep
-    from analysis.discrepancy import _star_inputs
-    inputs = _star_inputs(big)
     start = time.perf_counter()
-    swept = star_sweep(*inputs) / 65536
+    swept = star_discrepancy_2d(big, method="sweep")
     t_sweep = time.perf_counter() - start
     print(f"exact star discrepancy of 65536 points: {t:.2f} s, kinetic tournament (the O(n^2) "
           f"sweep it replaced: {t_sweep:.2f} s, {t_sweep / t:.0f}x; target < 10 s), peak RSS grew "

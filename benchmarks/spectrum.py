@@ -14,7 +14,7 @@ import _path  # noqa: F401  (must precede the samplers import)
 import numpy as np  # noqa: E402
 
 import samplers  # noqa: E402
-from analysis.spectrum import _power  # noqa: E402
+from analysis.spectrum import periodogram  # noqa: E402
 
 N, TRIALS, K_MAX, DIRECT_PATTERNS = 1024, 64, 128, 2
 
@@ -33,7 +33,7 @@ def main():
     patterns = samplers.jittered(N, rng=0, batch=TRIALS)
     start = time.perf_counter()
     # the same chunking as mean_periodogram: 16 patterns at a time stay in cache
-    fast = np.concatenate([_power(patterns[i:i + 16], K_MAX) for i in range(0, TRIALS, 16)])
+    fast = np.concatenate([periodogram(patterns[i:i + 16], K_MAX) for i in range(0, TRIALS, 16)])
     mean = fast.mean(axis=0)
     t_fast = time.perf_counter() - start
     start = time.perf_counter()

@@ -288,3 +288,32 @@ def test_lazy_packages_load_no_numpy_until_used_and_every_name_resolves():
                             "analysis.studies"], capture_output=True, text=True,
                            env={**os.environ, "EAGER_IMPORT": "1"})
     assert eager.returncode == 0, eager.stderr
+
+
+def test_the_benchmarks_use_only_public_names():
+    """A benchmark measures what a user can call: no private module or name of the
+    three packages (the library makes public what a benchmark needs)."""
+    bad = []
+    for path in sorted((ROOT / "benchmarks").glob("*.py")):
+        tree = ast.parse(path.read_text())
+        bound = {}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and not node.level and \
+                    node.module.split(".")[0] in PACKAGES:
+                parts = node.module.split(".")[1:] + [a.name for a in node.names]
+                bad += [f"{path.name}:{node.lineno} {node.module}: {a.name}" for a in node.names
+                        if any(p.startswith("_") for p in parts)]
+                bound.update({a.asname or a.name: node.module for a in node.names})
+            elif isinstance(node, ast.Import):
+                for a in node.names:
+                    if a.name.split(".")[0] in PACKAGES:
+                        bound[a.asname or a.name.split(".")[0]] = a.name
+                        if any(p.startswith("_") for p in a.name.split(".")):
+                            bad.append(f"{path.name}:{node.lineno} {a.name}")
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute) and node.attr.startswith("_") and \
+                    not node.attr.startswith("__"):
+                root = _dotted(node)
+                if root and root.split(".")[0] in bound:
+                    bad.append(f"{path.name}:{node.lineno} {root}")
+    assert not bad, "private names in benchmarks/: " + ", ".join(bad)

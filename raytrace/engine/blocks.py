@@ -53,7 +53,7 @@ def _cos_quarter(x):
 
 
 @_jit
-def _camera_block(s0, s1, s2, s3, n, col, row, cam, ox, oy, dir_x, dir_y):
+def camera_block(s0, s1, s2, s3, n, col, row, cam, ox, oy, dir_x, dir_y):
     """Rays of n camera samples as `ThinLensCamera.camera_rays` makes them: origins
     (ox, oy, 0) and directions (dir_x, dir_y, dz) into the scratch rows; returns dz.
 
@@ -116,7 +116,7 @@ def _polar_lens(s2, s3, n, radius, ox, oy):
 
 
 @_jit
-def _checker_block(ox, oy, dir_x, dir_y, dz, n, world, background, values):
+def checker_block(ox, oy, dir_x, dir_y, dz, n, world, background, values):
     """`worlds.shade_checkerboard` for n rays into ``values``."""
     on, nx, ny, nz = world[0], world[1], world[2], world[3]
     ax, ay, az, oa = world[4], world[5], world[6], world[7]
@@ -175,10 +175,10 @@ BLOCK_SAMPLES = 1024
 @_jit(inline=True)
 def block_values(scratch, n, cam, kind, world, rects, background, timed):
     """Trace the n samples in the scratch rows; their values end up in row 9."""
-    dz = _camera_block(scratch[0], scratch[1], scratch[2], scratch[3], n, scratch[11],
+    dz = camera_block(scratch[0], scratch[1], scratch[2], scratch[3], n, scratch[11],
                        scratch[12], cam, scratch[5], scratch[6], scratch[7], scratch[8])
     if kind == 0:
-        _checker_block(scratch[5], scratch[6], scratch[7], scratch[8], dz, n, world,
+        checker_block(scratch[5], scratch[6], scratch[7], scratch[8], dz, n, world,
                        background, scratch[9])
     else:
         _rectangles_block(scratch[5], scratch[6], scratch[7], scratch[8], dz, n, scratch[4],
