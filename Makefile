@@ -9,7 +9,7 @@ SOURCES := $(shell find samplers raytrace analysis -name '*.py' -o -name '*.toml
 PEERS  := .venv-peers
 LLVM19 := /usr/lib/$(shell uname -m)-linux-gnu/libLLVM-19.so
 
-.PHONY: demo test lab explore chromium bench bench-peers clean
+.PHONY: demo test test-fast lab explore chromium bench bench-peers clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -69,8 +69,14 @@ demo: $(BIN)/python
 	 else $(MAKE) --no-print-directory $(DEMO_STAMP); fi
 	$(BIN)/samplab demo
 
+# the whole suite on every core (pytest-xdist; work stealing, since a few tests take a
+# minute and most a few ms); `make test-fast` leaves out the tests marked slow
+PYTEST_WORKERS ?= -n auto --dist worksteal
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q $(PYTEST_WORKERS)
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q $(PYTEST_WORKERS) -m "not slow"
 
 # the lecture notebooks in JupyterLab (installs the [lab] extra into .venv first)
 lab: $(STAMP)

@@ -105,7 +105,7 @@ def _oracle():
 
 
 def exactly_summed(points, method):
-    """The test suite's oracle (tests/test_discrepancy_fast.py): scipy's closed form with
+    """The test suite's oracle (tests/analysis/test_discrepancy_fast.py): scipy's closed form with
     every product summed by math.fsum."""
     return _oracle().exactly_summed(points, method)
 

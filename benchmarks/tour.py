@@ -5,7 +5,7 @@ Each runs as written, in order, in one empty temporary folder: every file a comm
 reads, an earlier line made (``samplab scenes --show NAME > my-scene.toml``, ``samplab
 sweep --example > my-sweep.toml``), from the installed package alone, as a wheel user
 would (the tour once read the repository's docs/scenes and raytrace/scenes).
-tests/test_tour.py runs the same list and fails on a non-zero exit; this prints each
+tests/house/test_tour.py runs the same list and fails on a non-zero exit; this prints each
 command's seconds.
 
     python benchmarks/tour.py [--only SUBSTRING]

@@ -255,7 +255,7 @@ def render_samples(scene, sampler="jittered", spp=16, *, strategy="shuffled", rn
     are drawn from ``rng`` as `render` draws them. So the samples do not depend on the
     render's ``world``, ``chunk_rays``, ``workers``, ``engine`` or ``region``: both
     engines trace these (the numba kernels draw the same streams, tested to 1e-12), and
-    re-tracing them gives the render's pixels (`tests/test_render_samples.py`).
+    re-tracing them gives the render's pixels (`tests/raytrace/test_render_samples.py`).
     `camera_samples` is another draw from the same distribution, not a render's.
 
     Examples

@@ -1,4 +1,5 @@
-"""Drives `samplab explore` in Debian's Chromium through Playwright (tests and benchmarks).
+"""Drives `samplab explore` in Debian's Chromium through Playwright (tests and benchmarks),
+and `samplab table --format json` for the numbers the page must show.
 
 `playwright install` cannot download a browser on these machines, so the browser is
 the system's `chromium` (installed by `make test` / `make explore`).
@@ -6,6 +7,7 @@ the system's `chromium` (installed by `make test` / `make explore`).
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 import sys
@@ -121,3 +123,17 @@ def change(page, which, value, timeout=30.0):
     before = set_input(page, which, value)
     failed = settled(page, before, timeout)
     return page.locator(".samplab-error").inner_text() if failed else None
+
+
+def table_json(scene, width, sampler, spp, trials, seed, strategy="shuffled"):
+    """`samplab table --format json` for the case, at the explorer's resolution."""
+    from analysis.explore import scene_at
+
+    columns, rows = scene_at(scene, width).camera.resolution
+    out = subprocess.run([sys.executable, "-m", "analysis.cli", "table", "--scene", scene,
+                          "--resolution", f"{columns}x{rows}", "--samplers", sampler, "--spp",
+                          str(spp), "--trials", str(trials), "--seed", str(seed), "--strategy",
+                          strategy, "--format", "json", "--workers", "1", "--no-progress"],
+                         capture_output=True, text=True, cwd=ROOT)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)["rows"][0]

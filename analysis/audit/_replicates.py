@@ -7,7 +7,7 @@ from math import factorial
 import numpy as np
 
 #: false-alarm rate of the lag-1 test on independent replicates (by construction: a
-#: permutation test; measured in tests/test_audit.py)
+#: permutation test; measured in tests/analysis/test_audit.py)
 ALPHA = 1e-3
 #: random orders of the replicates the permutation test compares against
 PERMUTATIONS = 4999

@@ -86,7 +86,7 @@ def _search(n: int) -> np.ndarray:
 
 # The search's results for the counts lectures and renderers use most (powers of two
 # and squares from 32 on, where it takes 0.3-3 s), stored once: the same permutations
-# `_search` returns (tests/test_permutations.py recomputes some), loaded in microseconds.
+# `_search` returns (tests/samplers/test_permutations.py recomputes some), loaded in microseconds.
 BASE_TABLE = Path(__file__).parent.with_name("data") / "nqueens_bases.npz"
 TABLE_COUNTS = tuple(sorted({2 ** k for k in range(5, 13)}
                             | {s * s for s in range(6, 33) if math.gcd(s * s, 6) != 1}))

@@ -35,7 +35,7 @@ def nested_uniform_scramble(x, seed):
     which is the structure of a nested scramble (and keeps every (t, m, s)-net a net).
     Whether the flips are as independent as Owen's fair coins is a property of the
     constants: Burley's (the first ones used here) gave estimator variances 0.64 to 1.30
-    times Owen's (tests/test_owen.py measures this against a scramble by definition, a
+    times Owen's (tests/samplers/test_owen.py measures this against a scramble by definition, a
     fair coin per node of the digit tree); Vegdahl's match it within the sampling error.
     """
     return reverse_bits(scramble_reversed(reverse_bits(x), seed))
