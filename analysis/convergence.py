@@ -7,30 +7,31 @@ from scipy import stats
 
 import raytrace
 import samplers
+from raytrace import DEFAULT_STRATEGY, check_strategy
 from samplers import check_int
 
 from ._progress import progress_bar
+from .cases import parse_sampler
 from .integrands import get_integrand
 from .intervals import grouped, interval_coverage
 
-PAD_SUFFIX = "+pad"
 DEFAULT_COUNTS = tuple(2**k for k in range(4, 13))      # 16 .. 4096: powers of two for Sobol
 
 
 def sampler_for(spec: str, dim: int):
-    """A function ``(n, rng, batch) -> points (batch, n, dim)`` for a sampler spec.
+    """A function ``(n, rng, batch) -> points (batch, n, dim)`` for a sampler spec
+    (`analysis.cases.parse_sampler` on an integrand).
 
     ``NAME`` draws all ``dim`` dimensions jointly; ``NAME+pad`` draws 2D groups (and a
     1D remainder) stratified alone and paired by random permutations
     (`samplers.stratified_groups`), the shuffled 2D x 2D of the lecture.
     """
-    if spec.endswith(PAD_SUFFIX):
-        name = spec[: -len(PAD_SUFFIX)]
-        samplers.info(name)
+    name, strategy = parse_sampler(spec, target="integrand")
+    if strategy == "shuffled":
         groups = (2,) * (dim // 2) + ((1,) if dim % 2 else ())
         return lambda n, rng, batch: samplers.stratified_groups(n, groups, sampler=name,
                                                                 rng=rng, batch=batch)
-    fn = samplers.info(spec)          # checked: a plugin's points are refused, not averaged
+    fn = samplers.resolve(name)       # checked: a plugin's points are refused, not averaged
     return lambda n, rng, batch: fn(n, dim, rng=rng, batch=batch)
 
 
@@ -160,29 +161,11 @@ def _curve(counts, squared):
             "slope_ci": list(ci)}
 
 
-SCENE_STRATEGIES = {"": "shuffled", "+joint": "joint", "+identity": "identity"}
 DEFAULT_SCENE_COUNTS = (4, 16, 64, 256)
 
 
-def _scene_spec(spec, strategy="shuffled"):
-    """``NAME`` (shuffled: padded), ``NAME+joint`` or ``NAME+identity``."""
-    if spec.endswith(PAD_SUFFIX):
-        name = spec[: -len(PAD_SUFFIX)]
-        raise ValueError(f"sampler {spec!r}: +pad is for integrands; a scene pads its pixel, lens "
-                         f"and time groups already (strategy shuffled): write {name!r}, or "
-                         f"{name + '+joint'!r} for one pattern over all dimensions")
-    for suffix in ("+joint", "+identity"):
-        if spec.endswith(suffix):
-            name = spec[: -len(suffix)]
-            break
-    else:
-        name, suffix = spec, ""
-    samplers.info(name)
-    return name, SCENE_STRATEGIES[suffix] if suffix else strategy
-
-
 def scene_convergence(scene, sampler_specs, counts=DEFAULT_SCENE_COUNTS, trials=8, *, rng=None,
-                      strategy="shuffled", workers=None, progress=None):
+                      strategy=DEFAULT_STRATEGY, workers=None, progress=None):
     """Pixel RMSE of renders against the scene's reference, at every spp.
 
     ``strategy`` is that of a spec without a suffix (``NAME+joint`` and
@@ -203,9 +186,8 @@ def scene_convergence(scene, sampler_specs, counts=DEFAULT_SCENE_COUNTS, trials=
     scene = raytrace.load_scene(scene)
     trials = check_int(trials, "trials", minimum=2)
     counts = [check_int(c, "counts[i]") for c in counts]
-    if strategy not in raytrace.STRATEGIES:
-        raise ValueError(f"strategy must be one of {raytrace.STRATEGIES}, got {strategy!r}")
-    specs = [(spec, *_scene_spec(spec, strategy)) for spec in sampler_specs]
+    check_strategy(strategy)
+    specs = [(spec, *parse_sampler(spec, strategy)) for spec in sampler_specs]
     ref = raytrace.reference(scene)
     bar = progress_bar(len(specs) * len(counts) * trials, progress, label="samplab convergence")
     root = rng if isinstance(rng, np.random.SeedSequence) else np.random.SeedSequence(rng)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 import samplers
-from raytrace import load_scene, reference, render
+from raytrace import DEFAULT_STRATEGY, load_scene, reference, render
 
 from ._progress import progress_bar
 from .results import Column, Report, table
@@ -58,7 +58,7 @@ def low_frequency_power(spectrum):
     return float(spectrum[low].mean()) if low.any() else float("nan")
 
 
-def error_spectrum(scene, sampler_names, spp, trials=8, *, rng=None, strategy="shuffled",
+def error_spectrum(scene, sampler_names, spp, trials=8, *, rng=None, strategy=DEFAULT_STRATEGY,
                    workers=None, progress=None):
     """Per sampler, over ``trials`` renders against the scene's reference: ``{"rmse",
     "rmse_se", "rmse_blur": {"1": .., "2": ..}, "radial": {"frequency", "power"},

@@ -13,17 +13,17 @@ import numpy as np
 import scipy
 
 import raytrace
-from raytrace import render_samples
+from raytrace import DEFAULT_STRATEGY, render_samples
 from samplers import check_int
 
 from . import __version__
-from ._cases import (ADAPTIVE, _adaptive_cases, _check_lists, _check_table_memory,  # noqa: F401
-                     _table_samplers, applicable_samplers, check_case)
 from ._pool import process_pool
 from ._progress import progress_bar
+from .cases import (ADAPTIVE, Case, _adaptive_cases, _check_lists,  # noqa: F401
+                    _check_table_memory, _table_samplers, applicable_samplers, check_case)
+from .defaults import DEFAULT_SCENE, TABLE_STRATEGIES_EXTRA
 from .intervals import interval_coverage
 from .metrics import error_metrics, pixel_lens_correlation
-from .defaults import DEFAULT_SCENE, TABLE_STRATEGIES_EXTRA
 from .timing import ENGINES, table_engine, time_adaptive, time_render, timing_record
 from .variance import adaptive_blur as blur
 
@@ -95,7 +95,7 @@ def _row(name, spp, strategy, images, timed, reference, pixels, corr, rays, seed
 @dataclass(frozen=True)
 class TablePlan:
     """What an error table will run, checked before any work (`plan_table`): the scene,
-    its cases (sampler, spp, strategy), ``trials`` per case and the jobs (one render
+    its cases (`analysis.cases.Case`: sampler, spp, strategy), ``trials`` per case and the jobs (one render
     each, seeded by `case_seed`), the workers, the samplers left out and why, and the
     one engine every render runs on (`analysis.timing.table_engine`)."""
     scene: object
@@ -114,7 +114,7 @@ class TablePlan:
 
 
 def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFAULT_TRIALS, *,
-               seed=0, strategies=("shuffled",), workers=None, adaptive=(), budget=None,
+               seed=0, strategies=(DEFAULT_STRATEGY,), workers=None, adaptive=(), budget=None,
                engine="auto"):
     """The `TablePlan` of an error table (the arguments of `error_table`); every
     ValueError of bad input is raised here, before any render. With the engine
@@ -132,7 +132,7 @@ def plan_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFA
                                 for spp in spps for strategy in strategies], trials, workers)
     left_out = []
     names = _table_samplers(scene, samplers, spps, strategies, left_out)
-    cases = [(name, spp, strategy) for name in names for spp in spps for strategy in strategies]
+    cases = [Case(name, spp, strategy) for name in names for spp in spps for strategy in strategies]
     for case in cases:                       # every error before any work starts
         check_case(scene, *case)
     budget = spps[0] if budget is None else check_int(budget, "budget")
@@ -203,7 +203,7 @@ def table_rows(plan, results, reference, *, adaptive_blur=False):
     return rows
 
 
-def case_row(scene, sampler, spp, strategy="shuffled", trials=DEFAULT_TRIALS, *, seed=0,
+def case_row(scene, sampler, spp, strategy=DEFAULT_STRATEGY, trials=DEFAULT_TRIALS, *, seed=0,
              reference=None, cancelled=None, engine="auto"):
     """One row of the error table (the row `error_table` gives for this sampler, spp,
     strategy, trials, seed and engine, timed the same way), computed alone on one worker;
@@ -217,7 +217,7 @@ def case_row(scene, sampler, spp, strategy="shuffled", trials=DEFAULT_TRIALS, *,
 
 
 def error_table(scene=DEFAULT_SCENE, samplers=None, spps=DEFAULT_SPP, trials=DEFAULT_TRIALS,
-                *, seed=0, strategies=("shuffled",), workers=None, adaptive_blur=False,
+                *, seed=0, strategies=(DEFAULT_STRATEGY,), workers=None, adaptive_blur=False,
                 adaptive=(), budget=None, progress=None, engine="auto", on_plan=None):
     """Run every (sampler, spp, strategy) case ``trials`` times against the exact reference.
 

@@ -6,6 +6,7 @@ import numpy as np
 from skimage.filters import gaussian
 
 import raytrace
+from raytrace import DEFAULT_STRATEGY
 from samplers import check_int
 
 from ._progress import progress_bar
@@ -42,7 +43,7 @@ def adaptive_blur(image, variance, *, sigma=1.0, quantile=0.75):
     return np.where(variance > np.quantile(variance, quantile), blurred, image)
 
 
-def variance_map(scene, sampler, spp, trials, *, strategy="shuffled", rng=None, workers=None,
+def variance_map(scene, sampler, spp, trials, *, strategy=DEFAULT_STRATEGY, rng=None, workers=None,
                  progress=None):
     """Mean render and per-pixel variance (ddof 1) over ``trials`` independent renders.
 

@@ -20,7 +20,7 @@ __getattr__, __dir__, __all__ = _lazy.attach(
         "_cancel": ["Cancelled", "cancellable"],
         "camera": ["ThinLensCamera"],
         "exact": ["Reference", "reference"],
-        "vocabulary": ["ENGINES", "STRATEGIES"],
+        "vocabulary": ["DEFAULT_STRATEGY", "ENGINES", "STRATEGIES", "check_strategy"],
         "renderer": ["prefer_compiled", "render", "render_memory", "render_samples"],
         "samples": ["camera_samples", "sample_groups"],
         "scene": ["Scene", "builtin_scenes", "load_scene", "scene_from_dict"],

@@ -16,7 +16,7 @@ from .camera import ThinLensCamera
 from .engine.choice import NUMBA_MIN_RAYS, choose_engine, kernels_loaded
 from .engine.plan import render_key, stream_plan, stream_samples, tile_generator, tile_pixels
 from .samples import camera_samples, check_screen_strategy, sample_groups
-from .vocabulary import STRATEGIES
+from .vocabulary import DEFAULT_STRATEGY, check_strategy
 from .worlds import shade, world_in_camera
 
 CHUNK_RAYS = 1 << 16          # ~64k rays a chunk: measured ~7x faster than one huge array
@@ -70,14 +70,13 @@ def check_render_args(sampler, spp, strategy):
     """(SamplerInfo, spp) of a render's arguments, checked."""
     sampler = resolve(sampler)
     spp = check_int(spp, "spp")
-    if strategy not in STRATEGIES:
-        raise ValueError(f"strategy must be one of {STRATEGIES}, got {strategy!r}")
+    check_strategy(strategy)
     check_screen_strategy(sampler, strategy)
     sampler.check_spp(spp)
     return sampler, spp
 
 
-def render(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None, world=None,
+def render(scene, sampler="jittered", spp=16, *, strategy=DEFAULT_STRATEGY, rng=None, world=None,
            chunk_rays=CHUNK_RAYS, workers=None, engine="auto", region=None):
     """Render ``scene`` with ``spp`` samples per pixel, a fresh pattern per pixel.
 
@@ -215,7 +214,7 @@ def _chunk_renderer(image, kernel, view, sampler, spp, strategy, draws):
     return render_chunk
 
 
-def render_samples(scene, sampler="jittered", spp=16, *, strategy="shuffled", rng=None,
+def render_samples(scene, sampler="jittered", spp=16, *, strategy=DEFAULT_STRATEGY, rng=None,
                    pixels=None):
     """The camera samples `render` traces in ``pixels``, exactly: same arguments, same draws.
 

@@ -199,18 +199,16 @@ def single_counts(args):
             setattr(args, name, value[0])
 
 
-def add_strategy(parser, default="shuffled"):
+def add_strategy(parser, default=raytrace.DEFAULT_STRATEGY):
     parser.add_argument("--strategy", default=default, help=HELP["strategy"])
 
 
 def strategies(args, *, one=False):
-    """The strategies of ``--strategy``, checked against the library's ``raytrace.STRATEGIES``."""
-    given = names(args.strategy, "--strategy") or ["shuffled"]
+    """The strategies of ``--strategy``, each checked (`raytrace.check_strategy`)."""
+    given = names(args.strategy, "--strategy") or [raytrace.DEFAULT_STRATEGY]
+    hint = "; adaptive rows come from --adaptive" if args.command == "table" else ""
     for name in given:
-        if name not in raytrace.STRATEGIES:
-            hint = "; adaptive rows come from --adaptive" if args.command == "table" else ""
-            raise ValueError(f"--strategy {args.strategy}: {name!r} is not one of "
-                             f"{', '.join(raytrace.STRATEGIES)}{hint}")
+        raytrace.check_strategy(name, "--strategy", hint=hint)
     if one and len(given) > 1:
         raise ValueError(f"{args.command} takes one --strategy, got {args.strategy}")
     return given[0] if one else given

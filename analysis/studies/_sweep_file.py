@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import samplers
-from raytrace import load_scene
+from raytrace import DEFAULT_STRATEGY, check_strategy, load_scene
 from samplers import check_int
 
 from ..integrands import get_integrand
@@ -49,7 +49,8 @@ def load_sweep(path) -> Sweep:
     seed = check_int(data.get("seed", 0), "seed", minimum=0)
     trials = check_int(data.get("trials", 8), "trials", minimum=2)
     scenes, integrands, names = _targets_and_samplers(path, data)
-    strategies = _list(data, "strategies") or ["shuffled"]
+    strategies = [check_strategy(v, "strategies[i]") for v in _list(data, "strategies")] or \
+        [DEFAULT_STRATEGY]
     spps = [check_int(v, "spp[i]") for v in _list(data, "spp", int)] or [16]
     targets = [("scene", s) for s in scenes] + [("integrand", i) for i in integrands]
     cases = []

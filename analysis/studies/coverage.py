@@ -26,7 +26,8 @@ from ..defaults import COVERAGE_PER_INTERVAL as DEFAULT_PER_INTERVAL
 from ..defaults import COVERAGE_SAMPLERS as DEFAULT_SAMPLERS
 from ..intervals import grouped, interval_coverage
 from ..results import Column, Report, table
-from ..table import check_case
+from ..cases import check_case, parse_sampler
+from ..convergence import sampler_for
 
 CONTROLS = ("unscrambled", "shared-scramble")
 
@@ -75,10 +76,9 @@ def integrand_coverage(integrand, specs, n, per_interval, intervals, root, bar, 
     largest = max(per_interval)
     out = {}
     for spec in specs:
-        function = samplers.resolve(spec)
+        draw = sampler_for(spec, integrand.dim)
         gen = np.random.default_rng(root.spawn(1)[0])
-        pool = _errors(function(n, integrand.dim, rng=gen, batch=intervals * largest),
-                       integrand, gen)
+        pool = _errors(draw(n, gen, intervals * largest), integrand, gen)
         # the first intervals x R errors of one pool, in groups of R, for every R
         out[spec] = _curve([_tally(grouped(pool[:intervals * r], r), 0.0, gen)
                             for r in per_interval])
@@ -103,10 +103,12 @@ def scene_coverage(scene, specs, spp, per_interval, trials, root, bar, workers):
     reference = raytrace.reference(scene)
     out = {}
     for spec in specs:
+        name, strategy = parse_sampler(spec)
         child = root.spawn(1)[0]
         images = []
         for seed in child.spawn(trials):
-            images.append(raytrace.render(scene, spec, spp, rng=seed, workers=workers))
+            images.append(raytrace.render(scene, name, spp, strategy=strategy, rng=seed,
+                                          workers=workers))
             bar.update()
         images = np.stack(images)
         gen = np.random.default_rng(child.spawn(1)[0])
@@ -118,15 +120,16 @@ def scene_coverage(scene, specs, spp, per_interval, trials, root, bar, workers):
 def _check_cases(specs, integrand, n, scene, spp):
     """Every sampler on the integrand and the scene, tried once before any work."""
     for spec in specs:
-        function = samplers.resolve(spec)
         if integrand is not None:
+            draw = sampler_for(spec, integrand.dim)
             try:
-                function(n, integrand.dim, rng=0, batch=1)
+                draw(n, 0, 1)
             except ValueError as exc:
                 raise ValueError(f"sampler {spec!r} cannot draw n={n} points in "
                                  f"{integrand.dim}D for {integrand.name!r}: {exc}") from None
         if scene is not None:
-            check_case(scene, spec, spp, "shuffled")
+            name, strategy = parse_sampler(spec)
+            check_case(scene, name, spp, strategy)
 
 
 def _check_counts(per_interval, trials):

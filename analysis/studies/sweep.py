@@ -139,7 +139,7 @@ CASE_IMAGES = 4
 
 def _check_sweep_memory(sweep, workers):
     """ValueError before any work when a scene's cases will not fit, the check
-    `samplab table` makes first (``analysis._cases._check_table_memory``): each of the
+    `samplab table` makes first (``analysis.cases._check_table_memory``): each of the
     cases in flight holds its images and a render's rays (`raytrace.render_memory`).
     An over-large scene had died in a worker, a 43-line RemoteTraceback of a MemoryError."""
     base = sweep.output.parent

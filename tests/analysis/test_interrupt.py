@@ -26,11 +26,20 @@ spp = [16, 64]
 """
 
 
+def _as_a_terminal_starts_it():
+    """A new process group with SIGINT at its default, as a terminal's foreground command
+    has it: a shell's background job (and so a test run started with ``&``) ignores
+    SIGINT, and a child that inherits the ignored signal never sees Ctrl-C (every test
+    here then saw the command finish with exit 0)."""
+    os.setsid()
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def interrupt_when(args, ready, cwd, timeout=120):
     """Run ``samplab ARGS`` in its own process group; SIGINT the group once ``ready()``."""
     process = subprocess.Popen([sys.executable, "-m", "analysis.cli", *args], cwd=cwd,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               start_new_session=True)
+                               preexec_fn=_as_a_terminal_starts_it)
     deadline = time.monotonic() + timeout
     while not ready() and process.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)

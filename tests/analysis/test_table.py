@@ -167,7 +167,7 @@ def run(*args):
     (["--spp", "0"], "spp must be an integer >= 1"),
     (["--trials", "1"], "trials must be an integer >= 2"),
     (["--samplers", "nqueens", "--spp", "3"], "cannot make 3 samples per pixel"),
-    (["--strategy", "diagonal"], "is not one of shuffled, joint, identity"),
+    (["--strategy", "diagonal"], "--strategy must be one of shuffled, joint, identity, got 'diagonal'"),
 ])
 def test_table_errors_exit_2_before_work_and_write_nothing(tmp_path, args, message):
     out = run("table", *args, "-o", str(tmp_path / "t.md"))

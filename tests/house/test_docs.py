@@ -65,3 +65,13 @@ def test_the_grid_examples_in_the_sampler_docs_are_what_grid4d_uses():
     assert len(claims) >= 3
     for n, grid in claims:
         assert "x".join(map(str, samplers.balanced_factors(int(n), 4))) == grid, n
+
+
+def test_the_analysis_pages_result_snippet_prints_its_table(capsys):
+    code = re.findall(r"```python\n(.*?)```", (DOCS / "analysis.md").read_text(), re.S)
+    snippet = next(c for c in code if "render(table_report" in c)
+    exec(compile(snippet, "analysis.md", "exec"), {})
+    lines = capsys.readouterr().out.splitlines()
+    header = next(i for i, line in enumerate(lines) if line.startswith("sampler"))
+    assert lines[header].split()[:3] == ["sampler", "spp", "strategy"]
+    assert [line.split()[0] for line in lines[header + 1:header + 3]] == ["uniform", "jittered"]

@@ -1,17 +1,72 @@
-"""An error table's cases, checked before any work: whether each (sampler, spp,
-strategy) can run on the scene, which samplers apply, the adaptive rows, and whether
-the renders in flight and the kept images fit in memory."""
+"""A case, the one vocabulary of every study: a sampler, its sample count (spp on a
+scene, points on an integrand) and the strategy that pairs its dimensions (`Case`),
+parsed once from what a user writes (`parse_sampler`: ``NAME``, ``NAME+joint``,
+``NAME+identity``, ``NAME+pad``), and checked before any work: whether each case can run
+on the scene, which samplers apply, the adaptive rows, and whether an error table's
+renders in flight and kept images fit in memory."""
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
-import raytrace
 import samplers
-import samplers as samplers_pkg
-from raytrace import camera_samples, render_memory
+from raytrace import DEFAULT_STRATEGY, camera_samples, check_strategy, render_memory
 from raytrace.adaptive import check_four_corners, check_variance_adaptive
 from samplers import available_memory, check_memory
+
+
+class Case(NamedTuple):
+    """One measured case: ``sampler`` (a registered name or a plugin's spec), ``count``
+    (samples per pixel on a scene, points per pattern on an integrand) and ``strategy``
+    (one of `raytrace.STRATEGIES`, or 'adaptive' for an error table's budget rows)."""
+
+    sampler: str
+    count: int
+    strategy: str = DEFAULT_STRATEGY
+
+
+#: a sampler spec's suffix and the strategy it names; on an integrand a bare name draws
+#: every dimension jointly and +pad pairs 2D groups at random (the scene's shuffled)
+SUFFIXES = {"+joint": "joint", "+identity": "identity", "+pad": "shuffled"}
+TARGETS = ("scene", "integrand")
+
+
+def parse_sampler(spec, strategy=None, *, target="scene"):
+    """``(name, strategy)`` of a sampler spec, the one reading of the suffixes: on a scene
+    ``NAME`` takes ``strategy`` (default shuffled), ``NAME+joint`` and ``NAME+identity``
+    theirs; on an integrand ``NAME`` is joint and ``NAME+pad`` shuffled. The name is
+    resolved (`samplers.resolve`: an unknown one is a ValueError naming it and the
+    known ones; a sampler given as a function is taken as it is).
+
+    Examples
+    --------
+    >>> parse_sampler("jittered+joint")
+    ('jittered', 'joint')
+    >>> parse_sampler("sobol+pad", target="integrand")
+    ('sobol', 'shuffled')
+    """
+    if target not in TARGETS:
+        raise ValueError(f"target must be one of {', '.join(TARGETS)}, got {target!r}")
+    name, suffix = spec, ""
+    for ending in SUFFIXES:
+        if isinstance(spec, str) and spec.endswith(ending):
+            name, suffix = spec[: -len(ending)], ending
+            break
+    if target == "scene" and suffix == "+pad":
+        raise ValueError(f"sampler {spec!r}: +pad is for integrands; a scene pads its pixel, lens "
+                         f"and time groups already (strategy shuffled): write {name!r}, or "
+                         f"{name + '+joint'!r} for one pattern over all dimensions")
+    if target == "integrand" and suffix == "+identity":
+        raise ValueError(f"sampler {spec!r}: +identity is for scenes; on an integrand write "
+                         f"{name!r} (joint) or {name + '+pad'!r} (2D groups paired at random)")
+    samplers.resolve(name)
+    if suffix:
+        return name, SUFFIXES[suffix]
+    if target == "integrand":
+        return name, "joint"
+    return name, check_strategy(DEFAULT_STRATEGY if strategy is None else strategy)
 
 #: the adaptive rows a table takes (adaptive=), by the samplers' names in raytrace.adaptive
 ADAPTIVE = {"four-corners": "four-corners", "variance": "variance-adaptive"}
@@ -71,31 +126,30 @@ def _check_table_memory(scene, cases, trials, workers):
                  f"{workers} workers)", hint)
 
 
-def _check_lists(spps, strategies, samplers):
+def _check_lists(spps, strategies, asked):
     """ValueError for no count, a duplicate count, strategy or sampler (duplicate
     rows), or an unknown strategy."""
     if not spps:
         raise ValueError("spp must name at least one sample count")
     for what, values in (("spp", spps), ("strategies", list(strategies)),
-                         ("samplers", list(samplers or ()))):
+                         ("samplers", list(asked or ()))):
         if len(set(values)) != len(values):
             twice = next(v for v in values if values.count(v) > 1)
             raise ValueError(f"{what} names {twice} twice (duplicate rows); give each once")
     for strategy in strategies:
-        if strategy not in raytrace.STRATEGIES:
-            raise ValueError(f"strategy must be one of {raytrace.STRATEGIES}, got {strategy!r} "
-                             "(adaptive rows come from adaptive=, --adaptive on the command line)")
+        check_strategy(strategy, hint=" (adaptive rows come from adaptive=, --adaptive on the "
+                       "command line)")
 
 
-def _table_samplers(scene, samplers, spps, strategies, left_out):
-    """The rows' samplers: those named (each resolved: an unknown name is an error), or
-    every one that applies (the others into ``left_out``, with the reason)."""
-    if samplers is None:
+def _table_samplers(scene, asked, spps, strategies, left_out):
+    """The rows' samplers: those ``asked`` for (each resolved: an unknown name is an
+    error), or every one that applies (the others into ``left_out``, with the reason)."""
+    if asked is None:
         names = applicable_samplers(scene, spps, strategies[0], left_out)
     else:
-        names = list(samplers)
+        names = list(asked)
         for name in names:
-            samplers_pkg.info(name)
+            samplers.info(name)
     if not names:
         raise ValueError("no sampler applies to this scene and these sample counts")
     return names
@@ -108,5 +162,5 @@ def _adaptive_cases(scene, adaptive, budget):
         if kind not in ADAPTIVE:
             raise ValueError(f"adaptive must be one of {list(ADAPTIVE)}, got {kind!r}")
         _check_adaptive(scene, ADAPTIVE[kind], budget)
-        cases.append((ADAPTIVE[kind], budget, "adaptive"))
+        cases.append(Case(ADAPTIVE[kind], budget, "adaptive"))
     return cases
