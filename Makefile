@@ -69,9 +69,9 @@ demo: $(BIN)/python
 	 else $(MAKE) --no-print-directory $(DEMO_STAMP); fi
 	$(BIN)/samplab demo
 
-# the whole suite on every core (pytest-xdist; work stealing, since a few tests take a
-# minute and most a few ms); `make test-fast` leaves out the tests marked slow
-PYTEST_WORKERS ?= -n auto --dist worksteal
+# the whole suite on every core (pytest-xdist; a group of tests that must run in order,
+# the tour's, stays on one worker); `make test-fast` leaves out the tests marked slow
+PYTEST_WORKERS ?= -n auto --dist loadgroup
 test: $(STAMP)
 	$(BIN)/python -m pytest -q $(PYTEST_WORKERS)
 

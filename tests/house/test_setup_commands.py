@@ -58,8 +58,10 @@ def _environment(cache):
     # the outer venv's bin first on PATH would give the nested make its python3
     env["PATH"] = os.pathsep.join(p for p in env.get("PATH", "").split(os.pathsep)
                                   if not p.startswith(str(ROOT / ".venv")))
+    # PYTEST_WORKERS: the nested run of three tests on one process (make test's default
+    # spreads the suite over every core: two more numba start-ups for three tests)
     env.update(SAMPLAB_CACHE_DIR=str(cache), PYTEST_ADDOPTS=f"-p no:cacheprovider {SAMPLE}",
-               MPLBACKEND="Agg")
+               MPLBACKEND="Agg", PYTEST_WORKERS="")
     return env
 
 

@@ -33,7 +33,10 @@ def folder(tmp_path_factory):
     return tmp_path_factory.mktemp("tour")               # empty: nothing copied in
 
 
+# one folder, the commands in their order (a later one reads what an earlier one wrote):
+# make test's --dist loadgroup keeps the group on one worker
 @pytest.mark.slow
+@pytest.mark.xdist_group("tour")
 @pytest.mark.parametrize("source, command", COMMANDS, ids=[c for _, c in COMMANDS])
 def test_each_command_runs_as_written(folder, source, command):
     done, _ = tour.run(command, folder)
