@@ -50,13 +50,18 @@ def main(argv=None):
         trees = {"before": str(Path(args.before).resolve()), **trees}
     times = {(tree, case): [] for tree in trees for case in CASES}
     order = list(trees.items())
+    # bytecode written as an installed package has it: a stale .pyc costs a compile a run
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    for tree, path in order:                     # a round unmeasured: every .pyc written
+        for code in CASES.values():
+            subprocess.run([sys.executable, "-c", code], env={**env, "PYTHONPATH": path},
+                           cwd="/", check=True, stdout=subprocess.DEVNULL)
     for round_ in range(args.rounds):
         for case, code in CASES.items():
             for tree, path in (order if round_ % 2 == 0 else order[::-1]):
-                env = {**os.environ, "PYTHONPATH": path}
                 start = time.perf_counter()
-                subprocess.run([sys.executable, "-c", code], env=env, cwd="/", check=True,
-                               stdout=subprocess.DEVNULL)
+                subprocess.run([sys.executable, "-c", code], env={**env, "PYTHONPATH": path},
+                               cwd="/", check=True, stdout=subprocess.DEVNULL)
                 times[(tree, case)].append(time.perf_counter() - start)
     print(f"# start-up, {cpu_name()}, Python {platform.python_version()}, {args.rounds} "
           "alternating rounds; ms: best (median)")
