@@ -13,7 +13,7 @@ from __future__ import annotations
 import csv
 import io
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 from ._io import dumps
@@ -62,7 +62,7 @@ class Report:
     tables: tuple
     data: object = None
     heading: str = ""
-    notes: tuple = field(default=())
+    notes: tuple = ()
 
 
 def table(columns, rows, title="", notes=(), csv_keys=(), header=True):
@@ -136,7 +136,7 @@ def _text(report):
         widths = [max((len(line[i]) for line in grid), default=0) for i in range(len(cols))]
         lines = [t.title] if t.title else []
         lines += ["  ".join(cell.ljust(w) for cell, w in zip(line, widths)).rstrip() for line in grid]
-        parts.append("\n".join(lines + list(t.notes)))
+        parts.append("\n".join(lines + [n for note in t.notes for n in ("", note)]))
     parts += list(report.notes)
     return "\n\n".join(parts) + "\n"
 
