@@ -1,7 +1,7 @@
 """samplab scenes as Mitsuba 3 scene dictionaries (the like-for-like comparison of benchmarks/peers.py).
 
 `scene_dict` is pure Python and numpy, so its geometry is tested without Mitsuba
-(tests/test_mitsuba_adapter.py); `load` turns the result into a Mitsuba scene, with
+(tests/house/test_peers.py); `load` turns the result into a Mitsuba scene, with
 ``mi.ScalarTransform4f`` built from the plain matrices and look-at triples.
 
 Mitsuba's conventions used here (Mitsuba 3 plugin reference): the ``rectangle`` shape

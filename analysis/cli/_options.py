@@ -218,10 +218,14 @@ def add_scene(parser, default=DEFAULT_SCENE, *, resolution=True, workers=True):
     """``--scene`` and, for the commands that render it, ``--resolution`` and ``--workers``."""
     parser.add_argument("--scene", default=default, help=HELP["scene"])
     if resolution:
-        parser.add_argument("--resolution", default=None, metavar="COLSxROWS",
-                            help=HELP["resolution"])
+        add_resolution(parser)
     if workers:
         add_workers(parser)
+
+
+def add_resolution(parser):
+    """``--resolution COLSxROWS`` of a command that renders a scene (`with_resolution`)."""
+    parser.add_argument("--resolution", default=None, metavar="COLSxROWS", help=HELP["resolution"])
 
 
 def add_workers(parser):

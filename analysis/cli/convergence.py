@@ -18,9 +18,9 @@ import raytrace
 
 from .._io import atomic_open, dumps
 from ._options import (DEFAULT_SCENE, FIGURE_HELP, FIGURE_SUFFIXES, HELP, IMAGE_BYTES, add_format,
-                       add_n, add_progress, add_samplers, add_seed, add_spp, add_strategy,
-                       add_trials, add_workers, check_memory, check_suffix, chosen_scene, names,
-                       print_report, strategies, with_resolution)
+                       add_n, add_progress, add_resolution, add_samplers, add_seed, add_spp,
+                       add_strategy, add_trials, add_workers, check_memory, check_suffix,
+                       chosen_scene, names, print_report, strategies, with_resolution)
 
 # `samplab --help` loads no numpy: samplers on first use, as analysis and raytrace
 samplers = lazy_loader.load("samplers")
@@ -47,7 +47,7 @@ def add_commands(commands):
                      "columns: the trials in groups of R (default: 8, or every trial when "
                      "fewer); on a scene every pixel's trials make one interval")
     add_seed(con)
-    con.add_argument("--resolution", default=None, metavar="COLSxROWS", help=HELP["resolution"])
+    add_resolution(con)
     add_workers(con)
     add_progress(con)
     con.add_argument("-o", "--output", required=True, help=FIGURE_HELP)
@@ -69,7 +69,7 @@ def add_commands(commands):
     add_spp(demo, "16")
     add_trials(demo, None)
     add_seed(demo)
-    demo.add_argument("--resolution", default=None, metavar="COLSxROWS", help=HELP["resolution"])
+    add_resolution(demo)
     add_workers(demo)
     add_progress(demo)
     add_format(demo)
