@@ -13,6 +13,10 @@ FIGURE_FORMATS = ("png", "svg", "pdf")
 #: the rows of an error table beyond the render strategies: the adaptive samplers' budget rows
 TABLE_STRATEGIES_EXTRA = ("adaptive",)
 
+#: bytes a point coordinate costs while it is made and written, about 1.5 x the peak RSS
+#: measured for 4,194,304 2D points (sobol-owen, multijitter): 31 B as .npy, 135 B as csv
+POINT_BYTES = {"binary": 48, "text": 200}
+
 #: the coverage study's defaults (`analysis.studies.coverage.coverage_study`)
 COVERAGE_PER_INTERVAL = (2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64)
 COVERAGE_SAMPLERS = ("uniform", "jittered", "sobol", "sobol-owen", "lattice")

@@ -11,6 +11,7 @@ import samplers
 
 from ._progress import progress_bar
 from .best_known import TABULATED, best_known_star, compare_star
+from .defaults import POINT_BYTES
 from .discrepancy import discrepancies, discrepancy_summary, left_out_note
 from .results import Column, Report, table
 from .spatial import spatial_statistics
@@ -87,7 +88,8 @@ def sampler_discrepancies(names, n, dim=None, trials=16, *, seed=0, on_plan=None
     trials = samplers.check_int(trials, "--trials", minimum=2)
     dims = [info.default_dim if dim is None else dim for info in infos]
     for d in sorted(set(dims)):
-        samplers.check_memory(float(n) * d * trials * 48, f"--n {n} x {trials} patterns in {d} dimensions")
+        samplers.check_memory(float(n) * d * trials * POINT_BYTES["binary"],
+                              f"--n {n} x {trials} patterns in {d} dimensions")
     for info in infos:
         info.check_spp(n, "-n")
     notes = [note for note in (left_out_note(n, d) for d in sorted(set(dims))) if note]

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import math
-
 from .results import Column, Report, render, table
 
 ROW_KEYS = ["sampler", "spp", "strategy", "rmse", "rmse_se", "mae", "max_abs", "bias", "bias_se",
@@ -11,13 +9,6 @@ ROW_KEYS = ["sampler", "spp", "strategy", "rmse", "rmse_se", "mae", "max_abs", "
             "efficiency", "t_coverage", "bootstrap_t_coverage", "constant_pixels",
             "constant_missed", "reference_exact", "reference_bound", "trials", "engine",
             "fixed_seconds", "timed_renders"]
-
-
-def _clean(value):
-    """NaN and infinity become null in json (they are not json numbers)."""
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
 
 
 def to_json(result) -> str:
@@ -95,14 +86,11 @@ def table_report(result):
     if result.get("left_out"):
         notes.append("Left out (no sampler named): " + "; ".join(
             f"{o['sampler']}: {o['reason']}" for o in result["left_out"]) + ".")
-    rows = [{k: _clean(row[k]) for k in ROW_KEYS} for row in result["rows"]]
+    # the json rows: the csv's keys (strict JSON: dumps writes NaN as null)
+    rows = [{k: row[k] for k in ROW_KEYS} for row in result["rows"]]
     return Report((table(COLUMNS, _with_ratio(result["rows"]), title, notes, csv_keys=ROW_KEYS),),
                   data={**result, "rows": rows})
 
 
 def to_markdown(result) -> str:
     return render(table_report(result), "markdown")
-
-
-FORMATS = {name: (lambda result, name=name: render(table_report(result), name))
-           for name in ("text", "markdown", "csv", "json")}

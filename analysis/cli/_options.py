@@ -12,7 +12,7 @@ import analysis
 import raytrace
 
 from .._io import check_output, write_text, written
-from ..defaults import DEFAULT_SCENE, FIGURE_FORMATS, FORMATS
+from ..defaults import DEFAULT_SCENE, FIGURE_FORMATS, FORMATS, POINT_BYTES
 
 # `samplab --help` loads no numpy: samplers on first use, as analysis and raytrace
 samplers = lazy_loader.load("samplers")
@@ -339,10 +339,6 @@ def check_memory(scene, bytes_per_pixel, option="--resolution"):
                           f", enough for about {side}x{side}")
 
 
-# bytes a point coordinate costs while a command makes and writes it, about 1.5 x the
-# peak RSS measured for 4,194,304 2D points (sobol-owen, multijitter): 31 B as .npy,
-# 135 B as csv text
-POINT_BYTES = {"binary": 48, "text": 200}
 
 
 def check_points_memory(n, dim, batch=1, kind="binary", option="--n"):

@@ -22,9 +22,9 @@ NAMES = [n for n in samplers.names() if ":" not in n]
        st.sampled_from(raytrace.STRATEGIES))
 def test_on_a_scene_a_suffix_names_the_strategy_and_a_bare_name_takes_the_given_one(name, suffix,
                                                                                      strategy):
-    got = parse_sampler(name + suffix, strategy)
-    assert got == (name, SUFFIXES[suffix] if suffix else strategy)
-    assert got[1] in raytrace.STRATEGIES
+    # what the suffixes mean, as docs/analysis.md says it (not the module's own table)
+    expected = {"": strategy, "+joint": "joint", "+identity": "identity"}[suffix]
+    assert parse_sampler(name + suffix, strategy) == (name, expected)
 
 
 @given(st.sampled_from(NAMES), st.sampled_from(["", "+pad", "+joint"]))
@@ -53,12 +53,19 @@ def test_a_strategy_is_refused_with_the_option_the_value_and_the_valid_names():
     assert raytrace.check_strategy("joint") == "joint"
 
 
-def test_a_padded_integrand_spec_draws_the_stratified_groups():
-    draw = sampler_for("jittered+pad", 4)
-    rng = np.random.SeedSequence(3)
-    expected = samplers.stratified_groups(16, (2, 2), sampler="jittered",
-                                          rng=np.random.default_rng(rng), batch=2)
-    assert np.array_equal(draw(16, np.random.default_rng(rng), 2), expected)
+def _one_per_cell(points, cells):
+    ix = np.floor(points * cells).astype(int)
+    return len({tuple(c) for c in ix}) == len(points)
+
+
+@given(st.integers(0, 2**32 - 1))
+def test_a_padded_integrand_spec_stratifies_each_2d_group_alone(seed):
+    """jittered+pad in 4D: each 2D pair one point per cell of the 4 x 4 grid (jittered
+    alone in 2D), which jittered drawn jointly in 4D (a 2 x 2 x 2 x 2 grid) is not."""
+    padded = sampler_for("jittered+pad", 4)(16, np.random.default_rng(seed), 1)[0]
+    joint = sampler_for("jittered", 4)(16, np.random.default_rng(seed), 1)[0]
+    assert _one_per_cell(padded[:, :2], 4) and _one_per_cell(padded[:, 2:], 4)
+    assert _one_per_cell(joint, 2) and not _one_per_cell(joint[:, :2], 4)
 
 
 def test_a_case_unpacks_as_the_tuple_it_replaced():
