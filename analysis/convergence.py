@@ -26,7 +26,12 @@ def sampler_for(spec: str, dim: int):
     1D remainder) stratified alone and paired by random permutations
     (`samplers.stratified_groups`), the shuffled 2D x 2D of the lecture.
     """
-    name, strategy = parse_sampler(spec, target="integrand")
+    return case_points(*parse_sampler(spec, target="integrand"), dim)
+
+
+def case_points(name, strategy, dim):
+    """`sampler_for` of a parsed case: ``strategy`` 'joint' draws the ``dim`` dimensions
+    of sampler ``name`` jointly, 'shuffled' as 2D groups paired at random."""
     if strategy == "shuffled":
         groups = (2,) * (dim // 2) + ((1,) if dim % 2 else ())
         return lambda n, rng, batch: samplers.stratified_groups(n, groups, sampler=name,

@@ -6,23 +6,24 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-import samplers
 from raytrace import DEFAULT_STRATEGY, check_strategy, load_scene
 from samplers import check_int
 
+from ..cases import Case, parse_sampler
 from ..integrands import get_integrand
 
 SWEEP_KEYS = {"name", "seed", "trials", "output", "scenes", "integrands", "samplers",
               "strategies", "spp"}
 
 @dataclass(frozen=True)
-class Case:
+class SweepCase:
+    """Case ``index`` of a sweep: ``case`` (`analysis.cases.Case`, its count the spp of a
+    scene or the points of an integrand's estimate) on ``target``, a scene (``kind``
+    'scene', named as the sweep file names it) or an integrand ('integrand')."""
     index: int
-    kind: str            # "scene" or "integrand"
+    kind: str
     target: str
-    sampler: str
-    strategy: str
-    spp: int
+    case: Case
 
 
 @dataclass(frozen=True)
@@ -55,10 +56,14 @@ def load_sweep(path) -> Sweep:
     targets = [("scene", s) for s in scenes] + [("integrand", i) for i in integrands]
     cases = []
     for kind, target in targets:
-        for sampler in names:
-            for strategy in (strategies if kind == "scene" else ["joint"]):
-                for spp in spps:
-                    cases.append(Case(len(cases), kind, target, sampler, strategy, spp))
+        # each sampler spec read as everywhere (`analysis.cases.parse_sampler`): NAME+joint
+        # on a scene keeps its strategy whatever the list, NAME+pad pairs an integrand's 2D
+        # groups; a case that two specs name is run once
+        parsed = dict.fromkeys(parse_sampler(spec, strategy, target=kind) for spec in names
+                               for strategy in (strategies if kind == "scene" else [None]))
+        for name, strategy in parsed:
+            for spp in spps:
+                cases.append(SweepCase(len(cases), kind, target, Case(name, spp, strategy)))
     return Sweep(str(data.get("name", path.stem)), seed, trials, _output(path, data), tuple(cases))
 
 
@@ -88,8 +93,6 @@ def _targets_and_samplers(path, data):
     names = _list(data, "samplers")
     if not names:
         raise ValueError("samplers must name at least one sampler")
-    for name in names:
-        samplers.info(name)
     return scenes, integrands, names
 
 

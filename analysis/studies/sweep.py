@@ -24,56 +24,57 @@ from pathlib import Path
 import numpy as np
 
 import raytrace
-import samplers
 from samplers import check_memory
 
 from .._io import atomic_open, atomic_path
 from .._pool import pool_size, process_pool
 from .._progress import progress_bar
+from ..convergence import case_points
 from ..integrands import get_integrand
 from ..metrics import lag1_autocorrelation
 from ..results import Column, Report, table
 from ..results import render as render_report
-from ._sweep_file import SWEEP_KEYS, Case, Sweep, _has_pyarrow, load_sweep  # noqa: F401
+from ._sweep_file import SWEEP_KEYS, Sweep, SweepCase, _has_pyarrow, load_sweep  # noqa: F401
 
 COLUMNS = ["case", "trial", "target", "kind", "sampler", "strategy", "spp", "rmse", "mae",
            "max_abs", "mean_error", "error_autocorr", "seconds", "rays_per_s"]
 
 
-def run_case(case, seed, trials, base_dir="."):
-    """All trials of one case: a list of row dicts (pure: runs on any worker)."""
+def run_case(item, seed, trials, base_dir="."):
+    """All trials of one `SweepCase`: a list of row dicts (pure: runs on any worker)."""
     rows = []
-    if case.kind == "scene":
-        target = case.target
+    case = item.case
+    if item.kind == "scene":
+        target = item.target
         scene = raytrace.load_scene(target if not target.endswith(".toml")
                                     else os.path.join(base_dir, target))
         reference = raytrace.reference(scene).image
         pixels = reference.size
         for t in range(trials):
-            rng = np.random.SeedSequence(seed, spawn_key=(case.index, t))
+            rng = np.random.SeedSequence(seed, spawn_key=(item.index, t))
             start = time.perf_counter()
-            image = raytrace.render(scene, case.sampler, case.spp, strategy=case.strategy,
+            image = raytrace.render(scene, case.sampler, case.count, strategy=case.strategy,
                                     rng=rng, workers=1)
             seconds = time.perf_counter() - start
             error = image - reference
             rows.append({"rmse": float(np.sqrt(np.mean(error**2))), "mae": float(np.abs(error).mean()),
                          "max_abs": float(np.abs(error).max()), "mean_error": float(error.mean()),
                          "error_autocorr": lag1_autocorrelation(error), "seconds": seconds,
-                         "rays_per_s": pixels * case.spp / seconds})
+                         "rays_per_s": pixels * case.count / seconds})
     else:
-        integrand = get_integrand(case.target)
-        draw = samplers.get(case.sampler)
+        integrand = get_integrand(item.target)
+        draw = case_points(case.sampler, case.strategy, integrand.dim)
         for t in range(trials):
-            gen = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(case.index, t)))
+            gen = np.random.default_rng(np.random.SeedSequence(seed, spawn_key=(item.index, t)))
             function, exact = integrand.draw(1, gen)
             start = time.perf_counter()
-            error = float(function(draw(case.spp, integrand.dim, rng=gen, batch=1)).mean() - np.ravel(exact)[0])
+            error = float(function(draw(case.count, gen, 1)).mean() - np.ravel(exact)[0])
             seconds = time.perf_counter() - start
             rows.append({"rmse": abs(error), "mae": abs(error), "max_abs": abs(error),
                          "mean_error": error, "error_autocorr": math.nan, "seconds": seconds,
-                         "rays_per_s": case.spp / seconds if seconds > 0 else math.inf})
-    return [{"case": case.index, "trial": t, "target": case.target, "kind": case.kind,
-             "sampler": case.sampler, "strategy": case.strategy, "spp": case.spp, **row}
+                         "rays_per_s": case.count / seconds if seconds > 0 else math.inf})
+    return [{"case": item.index, "trial": t, "target": item.target, "kind": item.kind,
+             "sampler": case.sampler, "strategy": case.strategy, "spp": case.count, **row}
             for t, row in enumerate(rows)]
 
 
@@ -147,7 +148,7 @@ def _check_sweep_memory(sweep, workers):
     for target in dict.fromkeys(c.target for c in cases):
         scene = raytrace.load_scene(target if not target.endswith(".toml") else base / target)
         mine = [c for c in cases if c.target == target]
-        largest = max(c.spp for c in mine)
+        largest = max(c.case.count for c in mine)
         columns, rows = scene.camera.resolution
         in_flight = min(workers, len(sweep.cases))
         need = in_flight * (CASE_IMAGES * 8 * columns * rows + raytrace.render_memory(scene, largest))

@@ -98,6 +98,34 @@ def test_bad_sweep_files_name_the_problem(tmp_path):
             load_sweep(path)
 
 
+def test_a_sweeps_samplers_are_spelled_as_in_every_study(tmp_path):
+    """A sweep reads a sampler as convergence and coverage read it (analysis.cases): on a
+    scene NAME+joint keeps strategy joint whatever `strategies` lists, and a case two
+    spellings name runs once; on an integrand NAME+pad pairs 2D groups at random."""
+    scenes, integrands = tmp_path / "scenes.toml", tmp_path / "integrands.toml"
+    scenes.write_text('scenes = ["checker-front"]\nsamplers = ["jittered", "jittered+joint", '
+                      '"nrooks+identity"]\nstrategies = ["shuffled", "identity", "joint"]\nspp = [4]\n')
+    cases = [(c.case.sampler, c.case.strategy) for c in load_sweep(scenes).cases]
+    assert cases == [("jittered", "shuffled"), ("jittered", "identity"), ("jittered", "joint"),
+                     ("nrooks", "identity")]
+    integrands.write_text('integrands = ["defocus-edge"]\nsamplers = ["jittered", "jittered+pad"]\n'
+                          'spp = [16]\ntrials = 4\noutput = "i.csv"\n')
+    sweep = load_sweep(integrands)
+    assert [(c.case.strategy, c.case.count) for c in sweep.cases] == [("joint", 16), ("shuffled", 16)]
+    run_sweep(sweep, workers=1)
+    rows = read_table(tmp_path / "i.csv")
+    assert [r["strategy"] for r in rows] == ["joint"] * 4 + ["shuffled"] * 4
+    assert {r["sampler"] for r in rows} == {"jittered"}
+    assert [r["mean_error"] for r in rows[:4]] != [r["mean_error"] for r in rows[4:]]
+    for text, message in [(scenes.read_text().replace('"jittered+joint"', '"jittered+pad"'),
+                           r"\+pad is for integrands"),
+                          (integrands.read_text().replace("+pad", "+identity"),
+                           r"\+identity is for scenes")]:
+        scenes.write_text(text)
+        with pytest.raises(ValueError, match=message):
+            load_sweep(scenes)
+
+
 def test_cli_local_run_and_usage_errors(tmp_path):
     path = write(tmp_path)
     out = subprocess.run([sys.executable, "-m", "analysis.cli", "sweep", str(path)],
