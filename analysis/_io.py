@@ -153,13 +153,17 @@ def atomic_path(path, option="-o", *, record=True):
     try:
         yield tmp
         if stream:
-            _copy_into(tmp, path)
+            with _uninterrupted():
+                _copy_into(tmp, path)
+                _record(path, record)
             os.unlink(tmp)
         else:
             _keep_metadata(tmp, status)
             with open(tmp, "rb+") as handle:
                 os.fsync(handle.fileno())
-            os.replace(tmp, target)
+            with _uninterrupted():
+                os.replace(tmp, target)
+                _record(path, record)
             _fsync_folder(folder)
     except BaseException as exc:
         with contextlib.suppress(FileNotFoundError):
@@ -167,8 +171,28 @@ def atomic_path(path, option="-o", *, record=True):
         if isinstance(exc, OSError) and getattr(exc, "filename", None) in (tmp, target):
             raise OSError(exc.errno, exc.strerror, path) from None
         raise
+
+
+def _record(path, record):
     if record and path != STDOUT:
         written.append(path)
+
+
+@contextlib.contextmanager
+def _uninterrupted():
+    """Ctrl-C held back while a file is put in place and named in `written`: a ^C that
+    landed between the two (the folder's fsync after the rename took long enough under
+    load) left a file the interrupted command did not name."""
+    import signal  # on use: 0.9 ms the CLI's --help does not need
+
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 
 @contextlib.contextmanager

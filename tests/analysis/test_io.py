@@ -20,3 +20,42 @@ def test_written_files_follow_the_umask(tmp_path, umask, mode):
         assert out.returncode == 0, out.stderr
     for name in ("p.csv", "r.png"):
         assert os.stat(tmp_path / name).st_mode & 0o777 == mode, name
+
+
+@pytest.mark.parametrize("late", ["in the rename", "in the folder's fsync"])
+def test_a_ctrl_c_as_a_file_is_put_in_place_never_leaves_it_unnamed(tmp_path, monkeypatch, late):
+    """Under load a ^C once landed between the rename and the record: the interrupted
+    `samplab figures` named spectra.png but not gallery.png, which was on disk."""
+    import signal
+
+    from analysis import _io
+
+    class Interrupted(Exception):
+        pass
+
+    def interrupt(*_):
+        raise Interrupted
+
+    def rename_then_interrupt(source, target, real=os.replace):
+        real(source, target)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    def fsync_then_interrupt(folder):
+        os.kill(os.getpid(), signal.SIGINT)
+
+    if late == "in the rename":
+        monkeypatch.setattr(_io.os, "replace", rename_then_interrupt)
+    else:
+        monkeypatch.setattr(_io, "_fsync_folder", fsync_then_interrupt)
+    monkeypatch.setattr(_io, "written", [])
+    previous = signal.signal(signal.SIGINT, interrupt)
+    path = str(tmp_path / "gallery.png")
+    try:
+        with pytest.raises(Interrupted):
+            with _io.atomic_path(path) as scratch:
+                with open(scratch, "wb") as handle:
+                    handle.write(b"figure")
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert os.path.exists(path) and _io.written == [path]
+    assert [p.name for p in tmp_path.iterdir()] == ["gallery.png"]
