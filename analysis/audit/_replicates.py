@@ -29,12 +29,16 @@ def _test_integrals(replicates):
     return np.stack(columns, axis=1)
 
 
-def _mean_lag1(estimates):
-    """(mean over columns of |lag-1 correlation|, the correlations) of estimates
-    (..., R, k) along R."""
-    centred = estimates - estimates.mean(axis=-2, keepdims=True)
-    denom = (centred * centred).sum(axis=-2)
-    num = (centred[..., :-1, :] * centred[..., 1:, :]).sum(axis=-2)
+def _mean_lag1(estimates, orders=None):
+    """(mean over columns of |lag-1 correlation|, the correlations) of estimates (R, k)
+    along R, in their order or, given ``orders`` (P, R), in each of those orders ((P,),
+    (P, k)). The mean and the sum of squares do not depend on the order: only the lag
+    products are taken per order (a sixth of the work of reordering the estimates)."""
+    centred = estimates - estimates.mean(axis=0)
+    denom = (centred * centred).sum(axis=0)
+    if orders is not None:
+        centred = centred[orders]
+    num = np.einsum("...rk,...rk->...k", centred[..., :-1, :], centred[..., 1:, :])
     with np.errstate(invalid="ignore", divide="ignore"):
         r = np.where(denom > 0, num / denom, 0.0)
     return np.abs(r).mean(axis=-1), r
@@ -91,7 +95,7 @@ def replicate_independence(replicates, rng=0):
     observed, r = _mean_lag1(used)
     gen = np.random.default_rng(rng)
     orders = np.argsort(gen.random((PERMUTATIONS, count)), axis=1)
-    permuted, _ = _mean_lag1(used[orders])
+    permuted, _ = _mean_lag1(used, orders)
     p = (1 + int(np.count_nonzero(permuted >= observed))) / (PERMUTATIONS + 1)
     details["lag1"] = [float(v) for v in r]
     details["lag1_p"] = p
