@@ -22,3 +22,22 @@ def _registry_as_it_was():
     if _registry._REGISTRY != before:
         _registry._REGISTRY.clear()
         _registry._REGISTRY.update(before)
+
+
+# The longest units of work first, then the other slow tests, then the rest (each group in
+# collection order). pytest-xdist hands a worker the next unit in collection order and
+# queues two ahead, so the two set-up-command tests (130 and 86 s), collected late, both
+# landed on one worker, which ran on for 80 s after the other had finished.
+LONGEST_FIRST = ("tests/house/test_setup_commands.py", "tests/house/test_tour.py",
+                 "tests/house/test_wheel.py", "tests/house/test_browser.py",
+                 "tests/house/test_notebooks.py")
+
+
+def pytest_collection_modifyitems(config, items):
+    def rank(item):
+        path = item.nodeid.split("::", 1)[0]
+        if path in LONGEST_FIRST:
+            return LONGEST_FIRST.index(path)
+        return len(LONGEST_FIRST) + (item.get_closest_marker("slow") is None)
+
+    items.sort(key=rank)
