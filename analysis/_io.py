@@ -182,17 +182,25 @@ def _record(path, record):
 def _uninterrupted():
     """Ctrl-C held back while a file is put in place and named in `written`: a ^C that
     landed between the two (the folder's fsync after the rename took long enough under
-    load) left a file the interrupted command did not name."""
+    load) left a file the interrupted command did not name. Held at Python's level (a
+    handler that notes the signal, then the previous one called): blocking SIGINT in
+    this thread does not, since the kernel then hands it to another (a pool's)."""
     import signal  # on use: 0.9 ms the CLI's --help does not need
 
-    if not hasattr(signal, "pthread_sigmask"):
+    caught = []
+    try:
+        previous = signal.signal(signal.SIGINT, lambda *frame: caught.append(frame))
+    except ValueError:                  # not the main thread: signals are not its to take
         yield
         return
-    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        signal.signal(signal.SIGINT, previous)
+        if caught and callable(previous):
+            previous(*caught[0])
+        elif caught and previous == signal.SIG_DFL:
+            os.kill(os.getpid(), signal.SIGINT)
 
 
 @contextlib.contextmanager

@@ -79,16 +79,20 @@ def _build_parser() -> argparse.ArgumentParser:
 
 def _tell_library_notes():
     """The library's INFO notes (raytrace: the kernels compiling on first use) as
-    ``samplab: ...`` lines on stderr, one handler however often `main` runs."""
+    ``samplab: ...`` lines on stderr, one handler however often `main` runs, writing to
+    this run's stderr (an in-process caller may have redirected it since the last)."""
     import logging  # here, not above: it costs `samplab --help` 5 ms
 
     logger = logging.getLogger("raytrace")
-    if not any(getattr(h, "samplab", False) for h in logger.handlers):
+    handler = next((h for h in logger.handlers if getattr(h, "samplab", False)), None)
+    if handler is None:
         handler = logging.StreamHandler(sys.stderr)
         handler.setFormatter(logging.Formatter("samplab: %(message)s"))
         handler.samplab = True
         logger.addHandler(handler)
         logger.setLevel(logging.INFO)
+    else:
+        handler.stream = sys.stderr      # not setStream: it flushes the old, maybe closed
 
 
 def main(argv=None) -> int:

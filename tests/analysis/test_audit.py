@@ -2,14 +2,13 @@
 failure the issue lists, reproduced by a fixture sampler, is caught."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 import samplers
 from analysis.audit import audit_points, audit_sampler, net_t, progressive, xor_closed_fraction
+from samplab_runner import samplab
 
 
 @pytest.mark.slow
@@ -147,8 +146,7 @@ def test_progressive_on_a_single_net_and_on_uniform():
 @pytest.mark.slow
 def test_cli_audits_a_sampler_a_module_function_and_point_files(tmp_path):
     def run(*args):
-        return subprocess.run([sys.executable, "-m", "analysis.cli", "audit", *args],
-                              capture_output=True, text=True)
+        return samplab("audit", *args)
     out = run("pmj02", "--n", "32", "--format", "json")
     assert out.returncode == 0, out.stderr
     report = json.loads(out.stdout)
@@ -193,9 +191,8 @@ def test_the_figure_shows_the_worst_projection(tmp_path):
                       "        p[:, 2] = p[:, 0]\n"
                       "    return p\n")
     figure = tmp_path / "audit.png"
-    out = subprocess.run([sys.executable, "-m", "analysis.cli", "audit", f"{module}:padded", "--n", "64",
-                          "--dim", "3", "--no-slopes", "--format", "json", "--figure", str(figure)],
-                         capture_output=True, text=True)
+    out = samplab("audit", f"{module}:padded", "--n", "64", "--dim", "3", "--no-slopes",
+                  "--format", "json", "--figure", figure)
     assert out.returncode == 0, out.stderr
     report = json.loads(out.stdout)
     worst = max(report["projections"], key=lambda pair: report["projections"][pair]["star"])

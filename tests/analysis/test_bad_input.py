@@ -21,11 +21,12 @@ from hypothesis import given, strategies as st
 
 import samplers
 from analysis.formats import read_points, to_psa, to_utk
+import samplab_runner
 
 
 def samplab(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "analysis.cli", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=300)
+    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
+    return samplab_runner.samplab(*args, cwd=cwd)
 
 
 def refused(out, *words):

@@ -13,8 +13,6 @@ import itertools
 import json
 import math
 from pathlib import Path
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -25,6 +23,7 @@ import samplers
 from analysis.best_known import (BEST_KNOWN_STAR_2D, best_known_star, optimal_star_set,
                                  star_ratio)
 from analysis.discrepancy import star_discrepancy_2d
+from samplab_runner import samplab
 
 ROUNDING = 0.5e-4          # the table's four decimals
 
@@ -125,8 +124,7 @@ def test_lookup_and_ratio():
 
 
 def _samplab(*argv):
-    return subprocess.run([sys.executable, "-m", "analysis.cli", *argv], capture_output=True,
-                          text=True)
+    return samplab(*argv)
 
 
 @pytest.mark.slow

@@ -1,15 +1,14 @@
 """samplab periodogram and samplab discrepancy, run as a user runs them."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
+import samplab_runner
 
 
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "analysis.cli", *args], capture_output=True,
-                          text=True)
+def run(*args, cwd=None):
+    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
+    return samplab_runner.samplab(*args, cwd=cwd)
 
 
 def test_periodogram_writes_png_and_data(tmp_path):

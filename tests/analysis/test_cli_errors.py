@@ -7,11 +7,12 @@ import sys
 
 import numpy as np
 import pytest
+import samplab_runner
 
 
 def run(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "analysis.cli", *args], capture_output=True,
-                          text=True, cwd=cwd)
+    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
+    return samplab_runner.samplab(*args, cwd=cwd)
 
 
 @pytest.mark.slow

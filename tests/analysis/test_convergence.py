@@ -2,8 +2,6 @@
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -11,6 +9,7 @@ from scipy import integrate
 
 from analysis.convergence import convergence, fit_slope
 from analysis.integrands import INTEGRANDS, clipped_square_area, halfspace_volume
+from samplab_runner import samplab
 
 COUNTS = [2**k for k in range(4, 13)]
 MARGIN = 0.08
@@ -93,8 +92,7 @@ def test_two_exact_area_methods_agree_and_hand_cases():
 
 
 def run(*args):
-    return subprocess.run([sys.executable, "-m", "analysis.cli", *args], capture_output=True,
-                          text=True)
+    return samplab(*args)
 
 
 @pytest.mark.slow

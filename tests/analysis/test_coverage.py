@@ -11,8 +11,6 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -23,6 +21,7 @@ from scipy import integrate, stats
 from analysis.integrands import INTEGRANDS
 from analysis.intervals import (bootstrap_t_interval, covers, grouped, interval_coverage,
                                 t_interval)
+from samplab_runner import samplab
 
 
 @settings(max_examples=40, deadline=None)
@@ -208,8 +207,7 @@ def test_convergence_reports_coverage_per_count():
 
 
 def _samplab(*argv, cwd=None):
-    return subprocess.run([sys.executable, "-m", "analysis.cli", *argv], capture_output=True,
-                          text=True, cwd=cwd)
+    return samplab(*argv, cwd=cwd)
 
 
 @pytest.mark.slow

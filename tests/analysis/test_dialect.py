@@ -10,13 +10,12 @@ a comma list or a suffix; ``--seed`` fresh entropy in one command and 0 elsewher
 from __future__ import annotations
 
 import argparse
-import subprocess
-import sys
 
 import pytest
 
 from analysis.cli import _build_parser
 from analysis.cli._options import DEFAULT_SCENE, HELP, STRATEGY_HELP
+import samplab_runner
 
 # an idea: its one spelling; a command whose default is its own is listed in OWN_DEFAULTS
 IDEAS = {"samplers": "--samplers", "spp": "--spp", "n": "--n", "trials": "--trials",
@@ -108,9 +107,9 @@ def test_one_default_scene_and_seed_zero_everywhere():
                 assert action.default == 0, name
 
 
-def samplab(*args):
-    return subprocess.run([sys.executable, "-m", "analysis.cli", *args], capture_output=True,
-                          text=True, timeout=300)
+def samplab(*args, cwd=None):
+    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
+    return samplab_runner.samplab(*args, cwd=cwd)
 
 
 def test_samples_with_the_default_seed_are_the_same_bytes_twice():

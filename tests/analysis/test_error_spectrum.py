@@ -2,8 +2,6 @@
 their variances (Parseval gives the exact mean), correlated ones are not."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -11,6 +9,7 @@ from scipy.ndimage import gaussian_filter
 
 from analysis.error_spectrum import (error_spectrum, low_frequency_power, normalised_spectrum,
                                      radial_profile)
+from samplab_runner import samplab
 
 
 def test_parseval_the_normalised_spectrum_averages_one_exactly():
@@ -45,9 +44,8 @@ def test_per_pixel_samplers_render_close_to_independent_pixels():
 @pytest.mark.slow
 def test_cli(tmp_path):
     figure = tmp_path / "spectrum.png"
-    out = subprocess.run([sys.executable, "-m", "analysis.cli", "error-spectrum", "--scene", "rect-focus",
-                          "--samplers", "uniform", "--spp", "2", "--trials", "2", "--format", "json",
-                          "-o", str(figure)], capture_output=True, text=True)
+    out = samplab("error-spectrum", "--scene", "rect-focus", "--samplers", "uniform", "--spp", "2",
+                  "--trials", "2", "--format", "json", "-o", figure)
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
     assert set(result["samplers"]["uniform"]) == {"rmse", "rmse_se", "rmse_blur", "radial",
@@ -56,8 +54,7 @@ def test_cli(tmp_path):
     uniform = result["samplers"]["uniform"]
     assert 0 < uniform["rmse_se"] < uniform["rmse"]
     assert figure.stat().st_size > 10_000
-    bad = subprocess.run([sys.executable, "-m", "analysis.cli", "error-spectrum", "--samplers", "nosuch"],
-                         capture_output=True, text=True)
+    bad = samplab("error-spectrum", "--samplers", "nosuch")
     assert bad.returncode == 2 and "unknown sampler" in bad.stderr
 
 

@@ -8,6 +8,7 @@ import pytest
 from analysis.explain import explain
 from analysis.fourier import FOURIER_INTEGRANDS, coefficients, energy
 from analysis.integrands import get_integrand
+from samplab_runner import samplab
 
 M = 3000
 _grid = (np.arange(M) + 0.5) / M
@@ -77,13 +78,10 @@ def test_bad_input():
 @pytest.mark.slow
 def test_cli_json_figure_and_errors(tmp_path):
     import json
-    import subprocess
-    import sys
 
     figure = tmp_path / "explain.png"
-    out = subprocess.run([sys.executable, "-m", "analysis.cli", "explain", "--integrand", "gaussian",
-                          "--samplers", "uniform,jittered", "--n", "16", "--trials", "64",
-                          "--format", "json", "-o", str(figure)], capture_output=True, text=True)
+    out = samplab("explain", "--integrand", "gaussian", "--samplers", "uniform,jittered", "--n",
+                  "16", "--trials", "64", "--format", "json", "-o", figure)
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
     assert set(result["samplers"]) == {"uniform", "jittered"}
@@ -93,8 +91,7 @@ def test_cli_json_figure_and_errors(tmp_path):
     for args, words in [(["--integrand", "edge"], "integrand must be one of"),
                         (["--samplers", "nosuch"], "unknown sampler"),
                         (["-o", str(tmp_path / "x.jpg")], "-o must end in .png")]:
-        bad = subprocess.run([sys.executable, "-m", "analysis.cli", "explain", *args],
-                             capture_output=True, text=True)
+        bad = samplab("explain", *args)
         assert bad.returncode == 2 and words in bad.stderr and len(bad.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "x.jpg").exists()
 

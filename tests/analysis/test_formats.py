@@ -1,14 +1,13 @@
 """UTK and PSA files round-trip every bit; samplab analyse reads them."""
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 import samplers
 from analysis.formats import read_points, to_psa, to_utk
+from samplab_runner import samplab
 
 
 def test_utk_round_trip_with_several_realisations(tmp_path):
@@ -34,18 +33,15 @@ def test_psa_round_trip_and_header_check(tmp_path):
 
 @pytest.mark.slow
 def test_analyse_cli_on_each_format(tmp_path):
-    cli = [sys.executable, "-m", "analysis.cli"]
     for fmt, name in (("utk", "a.txt"), ("psa", "a.psa"), ("npy", "a.npy")):
-        out = subprocess.run(cli + ["samples", "jittered", "--n", "64", "--seed", "3",
-                                    "--format", fmt, "-o", str(tmp_path / name)],
-                             capture_output=True, text=True)
+        out = samplab("samples", "jittered", "--n", "64", "--seed", "3", "--format", fmt,
+                      "-o", tmp_path / name)
         assert out.returncode == 0, out.stderr
-        out = subprocess.run(cli + ["analyse", str(tmp_path / name), "--format", "json"],
-                             capture_output=True, text=True)
+        out = samplab("analyse", tmp_path / name, "--format", "json")
         assert out.returncode == 0, out.stderr
         metrics = json.loads(out.stdout)
         assert metrics["n"] == 64 and 0 < metrics["star"] < 0.2
-    out = subprocess.run(cli + ["analyse", str(tmp_path / "missing.txt")], capture_output=True, text=True)
+    out = samplab("analyse", tmp_path / "missing.txt")
     assert out.returncode == 2 and "no such point file" in out.stderr
 
 
@@ -53,8 +49,8 @@ def test_analyse_reports_psa_spectral_metrics_of_a_grid(tmp_path):
     m = 16
     cells = np.stack(np.meshgrid(np.arange(m), np.arange(m)), -1).reshape(-1, 2)
     (tmp_path / "grid.psa").write_text(to_psa((cells + 0.5) / m))
-    out = subprocess.run([sys.executable, "-m", "analysis.cli", "analyse", str(tmp_path / "grid.psa"),
-                          "--format", "json"], capture_output=True, text=True)
+    out = samplab("analyse", str(tmp_path / "grid.psa"),
+                          "--format", "json")
     assert out.returncode == 0, out.stderr
     metrics = json.loads(out.stdout)
     assert metrics["effective_nyquist"] == 1.0 and metrics["oscillation"] > 10

@@ -11,17 +11,17 @@ from __future__ import annotations
 import os
 import stat
 import subprocess
-import sys
 import threading
 
 import pytest
 
 from analysis._io import atomic_open, atomic_path, check_output, write_text
+import samplab_runner
 
 
 def samplab(*args, cwd=None):
-    return subprocess.run([sys.executable, "-m", "analysis.cli", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=120)
+    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
+    return samplab_runner.samplab(*args, cwd=cwd)
 
 
 def points_command(path):
@@ -87,8 +87,8 @@ def test_a_character_device_is_written_not_replaced():
 
 
 def test_dev_stdout_and_dash_write_to_standard_output(tmp_path):
-    for target in ("/dev/stdout", "-"):
-        out = samplab(*points_command(target), cwd=tmp_path)
+    for target in ("/dev/stdout", "-"):              # /dev/stdout: the process's own fd 1
+        out = samplab_runner.samplab_process(*points_command(target), cwd=tmp_path)
         assert out.returncode == 0, out.stderr
         assert out.stdout.count("\n") == 16 and all(len(r.split(",")) == 2 for r in out.stdout.split())
         assert os.listdir(tmp_path) == []

@@ -13,6 +13,7 @@ import samplers
 from analysis.metrics import error_metrics, lag1_autocorrelation, pixel_lens_correlation
 from analysis.report import to_csv, to_json, to_markdown
 from analysis.table import error_table
+import samplab_runner
 
 
 def test_metrics_by_hand():
@@ -156,9 +157,9 @@ def test_adaptive_blur_trades_variance_for_bias():
     assert abs(blurred["bias"]) > 3 * blurred["bias_se"] + abs(plain["bias"])
 
 
-def run(*args):
-    return subprocess.run([sys.executable, "-m", "analysis.cli", *args], capture_output=True,
-                          text=True)
+def run(*args, cwd=None):
+    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
+    return samplab_runner.samplab(*args, cwd=cwd)
 
 
 @pytest.mark.parametrize("args, message", [
