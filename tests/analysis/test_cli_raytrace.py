@@ -71,16 +71,18 @@ def test_errors_are_one_line_and_write_nothing(tmp_path, args, message):
 
 @pytest.mark.slow
 def test_render_resolution_and_engine_flags(tmp_path):
-    out = run("render", "--scene", "rect-focus", "--resolution", "12x8", "--spp", "4",
+    # checker-front with jittered: kernels `samplab demo` compiles too (tests/house/
+    # test_setup_commands.py runs this test in a fresh clone, then the demo)
+    out = run("render", "--scene", "checker-front", "--resolution", "12x8", "--spp", "4",
               "--engine", "numba", "-o", str(tmp_path / "r.npy"))
     assert out.returncode == 0, out.stderr
     image = np.load(tmp_path / "r.npy")
     import dataclasses
-    scene = raytrace.load_scene("rect-focus")
+    scene = raytrace.load_scene("checker-front")
     scene = dataclasses.replace(scene, camera=dataclasses.replace(scene.camera, resolution=(12, 8)))
     assert np.array_equal(image, raytrace.render(scene, "jittered", 4, rng=0, engine="numba"))
     for bad in ("12", "0x4", "axb"):
-        out = run("render", "--scene", "rect-focus", "--resolution", bad, "-o", str(tmp_path / "x.npy"))
+        out = run("render", "--scene", "checker-front", "--resolution", bad, "-o", str(tmp_path / "x.npy"))
         assert out.returncode == 2 and out.stderr.count("\n") == 1 and "--resolution" in out.stderr
     assert not (tmp_path / "x.npy").exists()
 

@@ -92,25 +92,38 @@ def _works_from_elsewhere(clone, env, tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("order", ["readme", "reversed"])
-def test_the_setup_commands_work_in_either_order_repeatedly(order, tmp_path):
+def test_the_setup_commands_work_in_either_order_repeatedly(tmp_path):
+    """Each order twice on a fresh copy of the checkout, the README's first. Both copies
+    sit at one path and share one kernel cache (SAMPLAB_CACHE_DIR), as a user's second
+    clone of the same sources would: the README's order starts cold and compiles for
+    both installs (the copy in site-packages, then the editable one), which is where
+    the caches could land in the wrong place; the other order then finds the editable
+    install's kernels compiled (37 of its 100 s were compiling them again)."""
+    cache = tmp_path / "kernel-cache"
+    env = _environment(cache)
+    for order in ("readme", "reversed"):
+        clone = tmp_path / "clone"
+        if clone.exists():
+            shutil.rmtree(clone)
+        _setup_commands_in_order(order, _scratch_copy(clone), env, tmp_path)
+        if order == "readme":
+            # the kernels cached where SAMPLAB_CACHE_DIR says, not in the checkout or the venv
+            assert list(cache.rglob("*.nbi")), "no kernel was cached in SAMPLAB_CACHE_DIR"
+        assert not list(clone.rglob("*.nbi"))
+
+
+def _setup_commands_in_order(order, clone, env, tmp_path):
     commands = readme_setup_commands()
     if order == "reversed":
         commands = commands[::-1]
-    clone = _scratch_copy(tmp_path / "clone")
-    cache = tmp_path / "kernel-cache"
-    env = _environment(cache)
     outputs = []
     for command in commands + commands:           # each order twice, on the same clone
         outputs.append(_run(command, clone, env).stdout)
         _works_from_elsewhere(clone, env, tmp_path)
-        assert _no_caches_in(_site_packages(clone)) == []
+        assert _no_caches_in(_site_packages(clone)) == [], order
     demo = outputs[commands.index("make demo")]
     assert "jittered" in demo and "uniform" in demo
     assert "passed" in outputs[commands.index("make test")]
-    # the kernels cached where SAMPLAB_CACHE_DIR says, not in the checkout or the venv
-    assert list(cache.rglob("*.nbi")), "no kernel was cached in SAMPLAB_CACHE_DIR"
-    assert not list(clone.rglob("*.nbi"))
     if order == "reversed":
         # an editable install made by hand (no stamp of make test's) is kept by make demo,
         # not replaced by a copy of the checkout
