@@ -6,6 +6,7 @@ import sys
 import pytest
 
 from analysis.figures import FIGURES
+from samplab_runner import samplab
 
 
 @pytest.mark.slow
@@ -31,8 +32,7 @@ def test_quick_figures_and_index(tmp_path):
     again.mkdir()
     for command in commands:
         args = shlex.split(command)[1:]
-        ran = subprocess.run([sys.executable, "-m", "analysis.cli", *args], cwd=again,
-                             capture_output=True, text=True)
+        ran = samplab(*args, cwd=again)
         assert ran.returncode == 0, (command, ran.stderr[-500:])
         output = args[args.index("-o") + 1]
         assert (tmp_path / "again" / output).read_bytes()[:4] == b"\x89PNG", command

@@ -23,6 +23,11 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 PACKAGES = ("samplers", "raytrace", "analysis")
 
+# one worker for the module: its fixtures build the sdist and the wheel and install it
+# (once per worker that runs one of its tests, and each worker then compiled the kernels
+# for its own copy)
+pytestmark = pytest.mark.xdist_group("wheel")
+
 
 def _tracked_files():
     """The files a clean checkout has (git's list; the tree less caches where git is absent)."""
@@ -100,7 +105,9 @@ def installed(dist, tmp_path_factory):
 
 def _run(venv, folder, *args):
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "PYTHONHOME")}
-    env["MPLBACKEND"] = "Agg"
+    # the kernels the fresh environment compiles die with it, not in the user's cache
+    # (a folder per run there, for a site-packages no later run has)
+    env.update(MPLBACKEND="Agg", SAMPLAB_CACHE_DIR=str(venv.parent / "kernel-cache"))
     return subprocess.run([str(venv / "bin" / args[0]), *args[1:]], cwd=folder, capture_output=True,
                           text=True, env=env, timeout=300)
 
