@@ -94,6 +94,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/tour.py
 	$(BIN)/python benchmarks/explore.py
 	$(BIN)/python benchmarks/startup.py
+	$(BIN)/python benchmarks/repeats.py
 
 # samplab against Mitsuba 3, in its own environment; not part of `make test`.
 # drjit's LLVM backend needs LLVM 19 (14 is refused as too old, 15 crashes on the first

@@ -24,7 +24,9 @@ ENGINE_NOTES = {"numba": "compiled kernels", "numpy": "numpy arrays"}
 # a trial's render is repeated (same seed, same image) until this much is timed: at
 # 48 x 32 a compiled render takes ~0.3 ms, within a few timer and cache hiccups of noise
 MIN_SECONDS = 0.01
-MAX_REPEATS = 32
+# at most this many renders a trial: the demo's rows read the same at 8 as at 32 and move
+# no more between runs, in 60 % of the time (benchmarks/repeats.py)
+MAX_REPEATS = 8
 # a row whose render takes under this many times a one-pixel render of its case is mostly
 # fixed cost (setup, not pixels): its time does not grow with the work (`overhead_dominated`)
 OVERHEAD_FACTOR = 2.0

@@ -389,7 +389,7 @@ def test_a_render_is_timed_until_enough_time_is_measured():
             return now[0]
         return read
     calls = []
-    for step, expected in ((0.001, 10), (0.00001, timing.MAX_REPEATS), (0.5, 1)):
+    for step, expected in ((0.004, 3), (0.00001, timing.MAX_REPEATS), (0.5, 1)):
         calls.clear()
         result, seconds, count = timing.steady_seconds(lambda: calls.append(1) or "first",
                                                        clock=clock(step))
