@@ -16,8 +16,8 @@ def test_periodogram_writes_png_and_data(tmp_path):
     out = run("periodogram", "jittered", "--n", "64", "--trials", "8", "--k-max", "12",
               "-o", str(png), "--data", str(npz))
     assert out.returncode == 0, out.stderr
-    data = np.load(npz)
-    assert data["periodogram"].shape == (25, 25) and data["periodogram"][12, 12] == 64
+    with np.load(npz) as data:                   # an NpzFile holds its file open
+        assert data["periodogram"].shape == (25, 25) and data["periodogram"][12, 12] == 64
     assert png.read_bytes()[:4] == b"\x89PNG"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["p.npz", "p.png"]
 
