@@ -23,7 +23,7 @@ from analysis import _io
 from analysis.cli import main
 
 
-def samplab(*args, cwd=None, text=True):
+def samplab(*args, cwd=None):
     """`subprocess.CompletedProcess` of ``samplab ARGS`` run in ``cwd``."""
     out, err = io.TextIOWrapper(io.BytesIO(), "utf-8"), io.StringIO()
     written, _io.written[:] = list(_io.written), []
@@ -42,10 +42,9 @@ def samplab(*args, cwd=None, text=True):
         os.chdir(here)
         _io.written[:] = written
     out.flush()
-    stdout = out.buffer.getvalue()
-    return subprocess.CompletedProcess(["samplab", *map(str, args)], code,
-                                       stdout.decode() if text else stdout,
-                                       err.getvalue() if text else err.getvalue().encode())
+    stdout = out.buffer.getvalue()          # bytes: a command may write its binary buffer
+    return subprocess.CompletedProcess(["samplab", *map(str, args)], code, stdout.decode(),
+                                       err.getvalue())
 
 
 def samplab_process(*args, cwd=None, timeout=300):

@@ -21,12 +21,7 @@ from hypothesis import given, strategies as st
 
 import samplers
 from analysis.formats import read_points, to_psa, to_utk
-import samplab_runner
-
-
-def samplab(*args, cwd=None):
-    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
-    return samplab_runner.samplab(*args, cwd=cwd)
+from samplab_runner import samplab
 
 
 def refused(out, *words):

@@ -23,7 +23,7 @@ import samplers
 from analysis.best_known import (BEST_KNOWN_STAR_2D, best_known_star, optimal_star_set,
                                  star_ratio)
 from analysis.discrepancy import star_discrepancy_2d
-from samplab_runner import samplab
+from samplab_runner import samplab as _samplab
 
 ROUNDING = 0.5e-4          # the table's four decimals
 
@@ -121,10 +121,6 @@ def test_lookup_and_ratio():
         star_ratio(np.zeros((4, 3)))
     with pytest.raises(ValueError, match="n must be at most 5"):
         optimal_star_set(6)
-
-
-def _samplab(*argv):
-    return samplab(*argv)
 
 
 @pytest.mark.slow

@@ -3,12 +3,7 @@
 import json
 
 import numpy as np
-import samplab_runner
-
-
-def run(*args, cwd=None):
-    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
-    return samplab_runner.samplab(*args, cwd=cwd)
+from samplab_runner import samplab as run
 
 
 def test_periodogram_writes_png_and_data(tmp_path):

@@ -7,12 +7,7 @@ import sys
 
 import numpy as np
 import pytest
-import samplab_runner
-
-
-def run(*args, cwd=None):
-    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
-    return samplab_runner.samplab(*args, cwd=cwd)
+from samplab_runner import samplab as run
 
 
 @pytest.mark.slow

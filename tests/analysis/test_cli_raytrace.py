@@ -6,12 +6,7 @@ import numpy as np
 import pytest
 
 import raytrace
-import samplab_runner
-
-
-def run(*args, cwd=None):
-    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
-    return samplab_runner.samplab(*args, cwd=cwd)
+from samplab_runner import samplab as run
 
 
 def test_scenes_lists_the_builtins():

@@ -9,7 +9,7 @@ from scipy import integrate
 
 from analysis.convergence import convergence, fit_slope
 from analysis.integrands import INTEGRANDS, clipped_square_area, halfspace_volume
-from samplab_runner import samplab
+from samplab_runner import samplab as run
 
 COUNTS = [2**k for k in range(4, 13)]
 MARGIN = 0.08
@@ -89,10 +89,6 @@ def test_two_exact_area_methods_agree_and_hand_cases():
     grid = (np.stack(np.meshgrid(*[np.arange(24) + 0.5] * 4, indexing="ij"), -1) / 24).reshape(-1, 4)
     approx = INTEGRANDS["defocus-edge"].function(grid).mean()
     assert INTEGRANDS["defocus-edge"].exact == pytest.approx(approx, abs=5e-3)
-
-
-def run(*args):
-    return samplab(*args)
 
 
 @pytest.mark.slow

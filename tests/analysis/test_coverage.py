@@ -21,7 +21,7 @@ from scipy import integrate, stats
 from analysis.integrands import INTEGRANDS
 from analysis.intervals import (bootstrap_t_interval, covers, grouped, interval_coverage,
                                 t_interval)
-from samplab_runner import samplab
+from samplab_runner import samplab as _samplab
 
 
 @settings(max_examples=40, deadline=None)
@@ -204,10 +204,6 @@ def test_convergence_reports_coverage_per_count():
     assert all(0.0 <= c <= 1.0 for c in curve["t_coverage"])
     with pytest.raises(ValueError, match="replicates must be at most trials"):
         convergence("gaussian", ["uniform"], counts=(16, 32, 64), trials=4, replicates=8)
-
-
-def _samplab(*argv, cwd=None):
-    return samplab(*argv, cwd=cwd)
 
 
 @pytest.mark.slow

@@ -15,7 +15,7 @@ import pytest
 
 from analysis.cli import _build_parser
 from analysis.cli._options import DEFAULT_SCENE, HELP, STRATEGY_HELP
-import samplab_runner
+from samplab_runner import samplab
 
 # an idea: its one spelling; a command whose default is its own is listed in OWN_DEFAULTS
 IDEAS = {"samplers": "--samplers", "spp": "--spp", "n": "--n", "trials": "--trials",
@@ -105,11 +105,6 @@ def test_one_default_scene_and_seed_zero_everywhere():
                 assert action.default == DEFAULT_SCENE, name
             if action.dest == "seed":
                 assert action.default == 0, name
-
-
-def samplab(*args, cwd=None):
-    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
-    return samplab_runner.samplab(*args, cwd=cwd)
 
 
 def test_samples_with_the_default_seed_are_the_same_bytes_twice():

@@ -17,11 +17,7 @@ import pytest
 
 from analysis._io import atomic_open, atomic_path, check_output, write_text
 import samplab_runner
-
-
-def samplab(*args, cwd=None):
-    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
-    return samplab_runner.samplab(*args, cwd=cwd)
+from samplab_runner import samplab
 
 
 def points_command(path):

@@ -13,7 +13,7 @@ import samplers
 from analysis.metrics import error_metrics, lag1_autocorrelation, pixel_lens_correlation
 from analysis.report import to_csv, to_json, to_markdown
 from analysis.table import error_table
-import samplab_runner
+from samplab_runner import samplab as run
 
 
 def test_metrics_by_hand():
@@ -155,11 +155,6 @@ def test_adaptive_blur_trades_variance_for_bias():
     assert blurred["sampler"] == "jittered+blur"
     assert blurred["variance"] < 0.5 * plain["variance"]
     assert abs(blurred["bias"]) > 3 * blurred["bias_se"] + abs(plain["bias"])
-
-
-def run(*args, cwd=None):
-    """`samplab ARGS` in this process (tests/samplab_runner.py)."""
-    return samplab_runner.samplab(*args, cwd=cwd)
 
 
 @pytest.mark.parametrize("args, message", [
